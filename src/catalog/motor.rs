@@ -1,0 +1,163 @@
+//! The validated motor: what the physics sees. Built only from a checked [`super::MotorRecord`]
+//! (see `TryFrom<MotorRecord>` in `record.rs`), so no unvalidated value reaches the physics.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::envelope::Envelope;
+
+/// What a motor is fit for (the catalog's `role` column, several joined by `|`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    /// Main (traction) drive.
+    Traction,
+    /// Centrifugal fan drive.
+    Fan,
+    /// Electrohydraulic pump drive.
+    Hydraulic,
+}
+
+impl Role {
+    /// Every role, in catalog order.
+    pub const ALL: [Role; 3] = [Role::Traction, Role::Fan, Role::Hydraulic];
+
+    /// The name used in the catalog and the CLI.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Role::Traction => "traction",
+            Role::Fan => "fan",
+            Role::Hydraulic => "hydraulic",
+        }
+    }
+
+    /// Parses a catalog/CLI role name (exact, lowercase).
+    pub fn parse(s: &str) -> Option<Role> {
+        Role::ALL.into_iter().find(|r| r.as_str() == s)
+    }
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How the motor is cooled (the catalog's `cooling` column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cooling {
+    /// Liquid (water/glycol) cooled.
+    Liquid,
+    /// Air cooled (natural or forced).
+    Air,
+    /// Combined air and liquid cooling (`air+liquid`).
+    #[serde(rename = "air+liquid")]
+    Combined,
+}
+
+impl Cooling {
+    /// Every cooling kind, in the order the catalog documents them.
+    pub const ALL: [Cooling; 3] = [Cooling::Liquid, Cooling::Air, Cooling::Combined];
+
+    /// The name used in the catalog.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Cooling::Liquid => "liquid",
+            Cooling::Air => "air",
+            Cooling::Combined => "air+liquid",
+        }
+    }
+
+    /// Parses a catalog cooling name (exact, lowercase).
+    pub fn parse(s: &str) -> Option<Cooling> {
+        Cooling::ALL.into_iter().find(|c| c.as_str() == s)
+    }
+}
+
+impl fmt::Display for Cooling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One validated motor variant. SI inside; each field name carries its unit.
+///
+/// Invariants (checked on conversion from the CSV record): every number finite; masses,
+/// torques, speeds, powers, voltage, inertia and time constant > 0;
+/// `peak_torque_nm >= cont_torque_nm`; `peak_power_w >= cont_power_w`;
+/// `max_speed_rad_s >= base_speed_rad_s`; `0 < peak_efficiency <= 1`; at least one role.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Motor {
+    /// Unique catalog id.
+    pub id: String,
+    /// Manufacturer name.
+    pub manufacturer: String,
+    /// Model name.
+    pub model: String,
+    /// Roles the motor is fit for (non-empty, sorted, no duplicates).
+    pub roles: Vec<Role>,
+    /// Machine type (free text, e.g. "axial-flux PMSM").
+    pub motor_type: String,
+    /// Cooling kind.
+    pub cooling: Cooling,
+    /// Motor mass, kg.
+    pub mass_kg: f64,
+    /// Continuous (S1) torque, N·m.
+    pub cont_torque_nm: f64,
+    /// Peak torque, N·m.
+    pub peak_torque_nm: f64,
+    /// How long the peak torque may be held, s.
+    pub peak_duration_s: f64,
+    /// Base (corner) speed of the continuous rating, rad/s.
+    pub base_speed_rad_s: f64,
+    /// Maximum speed, rad/s.
+    pub max_speed_rad_s: f64,
+    /// Continuous power, W.
+    pub cont_power_w: f64,
+    /// Peak power, W.
+    pub peak_power_w: f64,
+    /// DC-link voltage, V.
+    pub dc_voltage_v: f64,
+    /// Peak efficiency as a fraction in (0, 1].
+    pub peak_efficiency: f64,
+    /// Rotor moment of inertia, kg·m².
+    pub rotor_inertia_kgm2: f64,
+    /// Winding thermal time constant, s.
+    pub thermal_time_const_s: f64,
+    /// Highest allowed winding temperature, °C.
+    pub max_winding_temp_c: f64,
+    /// Where the values come from.
+    pub source: String,
+    /// Catalog columns whose values are assumed or derived rather than read off a datasheet.
+    pub assumed: Vec<String>,
+}
+
+impl Motor {
+    /// Whether the motor is fit for `role`.
+    pub fn has_role(&self, role: Role) -> bool {
+        self.roles.contains(&role)
+    }
+
+    /// Continuous (S1) torque–speed envelope: `cont_torque_nm` up to the base speed, then
+    /// constant power `cont_torque_nm × base_speed`, zero beyond the maximum speed.
+    pub fn continuous_envelope(&self) -> Envelope {
+        Envelope {
+            torque_nm: self.cont_torque_nm,
+            corner_speed_rad_s: self.base_speed_rad_s,
+            max_speed_rad_s: self.max_speed_rad_s,
+        }
+    }
+
+    /// Peak torque–speed envelope: `peak_torque_nm` up to the corner speed
+    /// `peak_power / peak_torque`, then constant `peak_power`, zero beyond the maximum speed.
+    pub fn peak_envelope(&self) -> Envelope {
+        Envelope {
+            torque_nm: self.peak_torque_nm,
+            corner_speed_rad_s: self.peak_power_w / self.peak_torque_nm,
+            max_speed_rad_s: self.max_speed_rad_s,
+        }
+    }
+}

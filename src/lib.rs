@@ -1,0 +1,36 @@
+//! # motorsizer
+//!
+//! Picks a vehicle's electric drives from real motor catalogs by simulation and optimisation.
+//! It starts from *A calculation of electric drives requirements in a hybrid sweeper* (Road and
+//! Rail Infrastructure V, 2018), which sizes the traction drive, the centrifugal-fan drive and
+//! the electrohydraulic pump drive of a 4500 kg road sweeper.
+//!
+//! Layout (one module per physical subsystem, plain data in and a result out):
+//!
+//! - [`units`]: the only place where non-SI units are converted;
+//! - [`catalog`]: the motor catalog (raw CSV records, validated [`catalog::Motor`]s);
+//! - [`study`]: study files (raw TOML, validated [`study::Study`]);
+//! - [`envelope`]: motor torque–speed envelopes;
+//! - [`duty`]: piecewise-constant duty cycles and their RMS value, eq. (6);
+//! - [`traction`]: road load, traction force and gradeability, eq. (1)–(3);
+//! - [`fan`]: centrifugal fan load, acceleration, inertia and allowed speed, eq. (4)–(11);
+//! - [`hydraulic`]: RMS power of hydraulic consumers, eq. (12);
+//! - [`optim`]: adapters over the solver crates (argmin, clarabel).
+//!
+//! The library never prints; the `motorsizer` binary does.
+
+#![warn(missing_docs)]
+#![deny(clippy::float_cmp)]
+
+pub mod catalog;
+pub mod duty;
+pub mod envelope;
+pub mod fan;
+pub mod hydraulic;
+pub mod optim;
+mod physics_error;
+pub mod study;
+pub mod traction;
+pub mod units;
+
+pub use physics_error::PhysicsError;
