@@ -1,0 +1,73 @@
+//! Argument parsing (clap) and dispatch to the subcommands.
+
+mod catalog_cmd;
+mod run_cmd;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// The study `motorsizer` runs when called without a subcommand.
+pub const DEFAULT_STUDY: &str = "studies/sweeper.toml";
+
+/// Exit code for bad input: catalog, study or arguments (clap also uses 2).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit code for any other failure.
+pub const EXIT_OTHER: u8 = 1;
+
+/// Picks a vehicle's electric drives (traction, centrifugal fan, electrohydraulic pump) from
+/// real motor catalogs by simulation and optimisation.
+///
+/// Without a subcommand, runs the default study `studies/sweeper.toml`.
+#[derive(Debug, Parser)]
+#[command(name = "motorsizer", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a study: size the three drives from the catalog and write the results.
+    Run(run_cmd::RunArgs),
+    /// Inspect a motor catalog.
+    #[command(subcommand)]
+    Catalog(catalog_cmd::CatalogCommand),
+}
+
+/// A failed command: what to print and the exit code.
+#[derive(Debug)]
+pub struct Failure {
+    /// Exit code (2 bad input, 1 other).
+    pub code: u8,
+    /// Message, possibly several lines.
+    pub message: String,
+}
+
+impl Failure {
+    fn bad_input(e: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: EXIT_BAD_INPUT,
+            message: e.to_string(),
+        }
+    }
+
+    fn other(e: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: EXIT_OTHER,
+            message: e.to_string(),
+        }
+    }
+}
+
+/// Runs the parsed command line.
+pub fn dispatch(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        None => run_cmd::run(run_cmd::RunArgs {
+            study: PathBuf::from(DEFAULT_STUDY),
+            out: None,
+        }),
+        Some(Command::Run(args)) => run_cmd::run(args),
+        Some(Command::Catalog(c)) => catalog_cmd::run(c),
+    }
+}

@@ -1,0 +1,537 @@
+//! From the raw study file to the validated [`Study`]: range checks with key and line.
+
+use std::fmt;
+use std::path::Path;
+
+use toml::Spanned;
+
+use super::raw::{self, Num};
+use super::{
+    FanInertia, FanRating, FanStudy, HydraulicStudy, MotorSelection, Study, SweepSettings,
+    TractionStudy,
+};
+use crate::fan::{FanDuty, FanGeometry, FanLoad, Ring};
+use crate::hydraulic::{Consumer, ConsumerLoad, HydraulicScenario, Pulse};
+use crate::traction::{Gearbox, Requirements, Vehicle};
+use crate::units::{STANDARD_GRAVITY_M_S2, grade_pct_to_rad, kmh_to_m_s, kw_to_w, rpm_to_rad_s};
+
+/// One bad value of a study file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// 1-based line of the value.
+    pub line: usize,
+    /// 1-based column of the value.
+    pub column: usize,
+    /// Dotted key, e.g. `fan.duty.open_fraction`.
+    pub key: String,
+    /// The bad value as written.
+    pub value: String,
+    /// What is accepted.
+    pub accepted: String,
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}:{}: key `{}`: value {} is out of range: expected {}",
+            self.line, self.column, self.key, self.value, self.accepted
+        )
+    }
+}
+
+/// Accepted ranges of numbers.
+#[derive(Debug, Clone, Copy)]
+enum Range {
+    Positive,
+    NonNegative,
+    /// [0, 1]
+    Fraction,
+    /// (0, 1]
+    PositiveFraction,
+    /// [lo, hi]
+    Between(f64, f64),
+}
+
+impl Range {
+    fn accepts(self, v: f64) -> bool {
+        v.is_finite()
+            && match self {
+                Range::Positive => v > 0.0,
+                Range::NonNegative => v >= 0.0,
+                Range::Fraction => (0.0..=1.0).contains(&v),
+                Range::PositiveFraction => v > 0.0 && v <= 1.0,
+                Range::Between(lo, hi) => (lo..=hi).contains(&v),
+            }
+    }
+
+    fn describe(self) -> String {
+        match self {
+            Range::Positive => "a finite number > 0".into(),
+            Range::NonNegative => "a finite number >= 0".into(),
+            Range::Fraction => "a number in [0, 1]".into(),
+            Range::PositiveFraction => "a number in (0, 1]".into(),
+            Range::Between(lo, hi) => format!("a number in [{lo}, {hi}]"),
+        }
+    }
+}
+
+struct Checker<'a> {
+    text: &'a str,
+    problems: Vec<Problem>,
+}
+
+impl<'a> Checker<'a> {
+    fn position(&self, offset: usize) -> (usize, usize) {
+        let before = &self.text[..offset.min(self.text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        (line, column)
+    }
+
+    fn push(&mut self, span: std::ops::Range<usize>, key: &str, value: String, accepted: String) {
+        let (line, column) = self.position(span.start);
+        self.problems.push(Problem {
+            line,
+            column,
+            key: key.to_string(),
+            value,
+            accepted,
+        });
+    }
+
+    /// The value if it is in `range`; otherwise records a problem and returns NaN (never used:
+    /// validation fails as a whole when any problem is recorded).
+    fn num(&mut self, key: &str, n: &Num, range: Range) -> f64 {
+        let v = *n.get_ref();
+        if range.accepts(v) {
+            v
+        } else {
+            self.push(n.span(), key, format!("{v}"), range.describe());
+            f64::NAN
+        }
+    }
+
+    fn opt(&mut self, key: &str, n: &Option<Num>, range: Range, default: f64) -> f64 {
+        match n {
+            Some(n) => self.num(key, n, range),
+            None => default,
+        }
+    }
+
+    /// Records a cross-field problem at `n`'s position.
+    fn relation(&mut self, key: &str, n: &Num, accepted: String) {
+        self.push(n.span(), key, format!("{}", n.get_ref()), accepted);
+    }
+
+    fn selection(&mut self, key: &str, ids: &Option<Spanned<Vec<String>>>) -> MotorSelection {
+        match ids {
+            None => MotorSelection::ByRole,
+            Some(list) if list.get_ref().is_empty() => MotorSelection::ByRole,
+            Some(list) => {
+                let mut seen = std::collections::BTreeSet::new();
+                for id in list.get_ref() {
+                    if id.trim().is_empty() || !seen.insert(id.as_str()) {
+                        self.push(
+                            list.span(),
+                            key,
+                            format!("{id:?}"),
+                            "a list of distinct, non-empty catalog motor ids".into(),
+                        );
+                    }
+                }
+                MotorSelection::Ids(list.get_ref().clone())
+            }
+        }
+    }
+}
+
+pub(super) fn study(file: raw::StudyFile, text: &str, base_dir: &Path) -> Result<Study, Vec<Problem>> {
+    let mut c = Checker {
+        text,
+        problems: Vec::new(),
+    };
+
+    let name = file.name.get_ref().trim().to_string();
+    let name_ok = !name.is_empty()
+        && name
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || matches!(ch, '-' | '_' | '.'));
+    if !name_ok {
+        c.push(
+            file.name.span(),
+            "name",
+            format!("{:?}", file.name.get_ref()),
+            "a non-empty name of letters, digits, '-', '_' or '.' (it names the output folder)"
+                .into(),
+        );
+    }
+    if file.catalog.get_ref().trim().is_empty() {
+        c.push(
+            file.catalog.span(),
+            "catalog",
+            "\"\"".into(),
+            "the path of the motor catalog CSV, relative to the study file".into(),
+        );
+    }
+
+    let v = &file.vehicle;
+    let vehicle = Vehicle {
+        mass_kg: c.num("vehicle.mass_kg", &v.mass_kg, Range::Positive),
+        c_rr: c.num("vehicle.c_rr", &v.c_rr, Range::Between(0.0, 0.3)),
+        c_d: c.num("vehicle.c_d", &v.c_d, Range::Between(0.0, 3.0)),
+        frontal_area_m2: c.num("vehicle.frontal_area_m2", &v.frontal_area_m2, Range::NonNegative),
+        air_density_kg_m3: c.num(
+            "vehicle.air_density_kg_m3",
+            &v.air_density_kg_m3,
+            Range::NonNegative,
+        ),
+        wheel_radius_m: c.num("vehicle.wheel_radius_m", &v.wheel_radius_m, Range::Positive),
+        wheels_inertia_kgm2: c.num(
+            "vehicle.wheels_inertia_kgm2",
+            &v.wheels_inertia_kgm2,
+            Range::NonNegative,
+        ),
+        gravity_m_s2: c.opt(
+            "vehicle.gravity_m_s2",
+            &v.gravity_m_s2,
+            Range::Positive,
+            STANDARD_GRAVITY_M_S2,
+        ),
+    };
+
+    let g = &file.gearbox;
+    let ratio = c.num("gearbox.ratio", &g.ratio, Range::Positive);
+    let gearbox = Gearbox {
+        ratio,
+        efficiency: c.num("gearbox.efficiency", &g.efficiency, Range::PositiveFraction),
+    };
+    let ratio_min = c.opt("gearbox.ratio_min", &g.ratio_min, Range::Positive, ratio);
+    let ratio_max = c.opt("gearbox.ratio_max", &g.ratio_max, Range::Positive, ratio);
+    if ratio_min > ratio {
+        if let Some(n) = &g.ratio_min {
+            c.relation("gearbox.ratio_min", n, format!("a ratio <= gearbox.ratio = {ratio}"));
+        }
+    }
+    if ratio_max < ratio {
+        if let Some(n) = &g.ratio_max {
+            c.relation("gearbox.ratio_max", n, format!("a ratio >= gearbox.ratio = {ratio}"));
+        }
+    }
+
+    let r = &file.requirements;
+    let grade_cont_pct = c.num(
+        "requirements.grade_cont_pct",
+        &r.grade_cont_pct,
+        Range::Between(0.0, 100.0),
+    );
+    let grade_peak_pct = c.num(
+        "requirements.grade_peak_pct",
+        &r.grade_peak_pct,
+        Range::Between(0.0, 100.0),
+    );
+    if grade_peak_pct < grade_cont_pct {
+        c.relation(
+            "requirements.grade_peak_pct",
+            &r.grade_peak_pct,
+            format!("a grade >= requirements.grade_cont_pct = {grade_cont_pct}"),
+        );
+    }
+    let requirements = Requirements {
+        cont_grade_rad: grade_pct_to_rad(grade_cont_pct),
+        peak_grade_rad: grade_pct_to_rad(grade_peak_pct),
+        cleaning_speed_m_s: kmh_to_m_s(c.num(
+            "requirements.cleaning_speed_kmh",
+            &r.cleaning_speed_kmh,
+            Range::Positive,
+        )),
+        top_speed_m_s: kmh_to_m_s(c.num(
+            "requirements.top_speed_kmh",
+            &r.top_speed_kmh,
+            Range::Positive,
+        )),
+    };
+    let traction = TractionStudy {
+        motors: c.selection("traction.motors", &file.traction.motors),
+        reference_motor: file.traction.reference_motor.as_ref().map(|s| s.get_ref().clone()),
+        ratio_range: (ratio_min, ratio_max),
+        demand_accel_m_s2: c.num("requirements.accel_m_s2", &r.accel_m_s2, Range::NonNegative),
+    };
+
+    let fan = fan(&mut c, &file.fan);
+    let hydraulic = hydraulic(&mut c, &file.hydraulic);
+    let sweep = sweep(&mut c, &file.sweep, &fan);
+
+    if !c.problems.is_empty() {
+        return Err(c.problems);
+    }
+    Ok(Study {
+        name,
+        description: file.description.unwrap_or_default(),
+        catalog_path: base_dir.join(file.catalog.get_ref()),
+        compare_with_paper: file.compare_with_paper,
+        vehicle,
+        gearbox,
+        requirements,
+        traction,
+        fan,
+        hydraulic,
+        sweep,
+    })
+}
+
+fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
+    let rated_power_w = kw_to_w(c.num("fan.rated_power_kw", &f.rated_power_kw, Range::Positive));
+    let rated_speed_rad_s =
+        rpm_to_rad_s(c.num("fan.rated_speed_rpm", &f.rated_speed_rpm, Range::Positive));
+    let damped = c.num(
+        "fan.damped_power_fraction",
+        &f.damped_power_fraction,
+        Range::PositiveFraction,
+    );
+    // Eq. (5); the inputs were range-checked above, so this fails only if they were not.
+    let load = FanLoad::from_rated(rated_power_w, rated_speed_rad_s, damped).unwrap_or(FanLoad {
+        k_open: f64::NAN,
+        k_damped: f64::NAN,
+    });
+    let set_point_rad_s = rpm_to_rad_s(c.num("fan.set_point_rpm", &f.set_point_rpm, Range::Positive));
+    let required_speed_rad_s = match &f.required_speed_rpm {
+        Some(n) => rpm_to_rad_s(c.num("fan.required_speed_rpm", n, Range::Positive)),
+        None => set_point_rad_s,
+    };
+
+    let inertia = match (&f.inertia_kgm2, &f.geometry) {
+        (Some(j), None) => FanInertia::Total(c.num("fan.inertia_kgm2", j, Range::Positive)),
+        (None, Some(g)) => FanInertia::Geometry(geometry(c, g)),
+        (Some(j), Some(_)) => {
+            c.relation(
+                "fan.inertia_kgm2",
+                j,
+                "either fan.inertia_kgm2 or [fan.geometry], not both".into(),
+            );
+            FanInertia::Total(f64::NAN)
+        }
+        (None, None) => {
+            c.relation(
+                "fan.rated_power_kw",
+                &f.rated_power_kw,
+                "[fan] to give either inertia_kgm2 or a [fan.geometry] table".into(),
+            );
+            FanInertia::Total(f64::NAN)
+        }
+    };
+
+    let d = &f.duty;
+    let open_fraction = c.num("fan.duty.open_fraction", &d.open_fraction, Range::Fraction);
+    let accel_fraction = d
+        .accel_fraction
+        .as_ref()
+        .map(|n| c.num("fan.duty.accel_fraction", n, Range::Fraction));
+    if let (Some(a), Some(n)) = (accel_fraction, &d.accel_fraction) {
+        if a + open_fraction > 1.0 {
+            c.relation(
+                "fan.duty.accel_fraction",
+                n,
+                format!("accel_fraction + open_fraction ({open_fraction}) <= 1"),
+            );
+        }
+    }
+    let duty = FanDuty {
+        period_s: c.num("fan.duty.period_s", &d.period_s, Range::Positive),
+        open_fraction,
+        accel_torque_factor: c.num(
+            "fan.duty.accel_torque_factor",
+            &d.accel_torque_factor,
+            Range::Between(1.0, 100.0),
+        ),
+        accel_fraction,
+    };
+    let rating = f.rating.as_ref().map(|r| FanRating {
+        cont_torque_nm: c.num("fan.rating.cont_torque_nm", &r.cont_torque_nm, Range::Positive),
+        corner_speed_rad_s: rpm_to_rad_s(c.num(
+            "fan.rating.corner_speed_rpm",
+            &r.corner_speed_rpm,
+            Range::Positive,
+        )),
+    });
+    FanStudy {
+        rated_power_w,
+        rated_speed_rad_s,
+        load,
+        set_point_rad_s,
+        required_speed_rad_s,
+        inertia,
+        duty,
+        rating,
+        motors: c.selection("fan.motors", &f.motors),
+    }
+}
+
+fn geometry(c: &mut Checker<'_>, g: &raw::GeometryFile) -> FanGeometry {
+    let outer_radius_m = c.num("fan.geometry.outer_radius_m", &g.outer_radius_m, Range::Positive);
+    let rings = g
+        .rings
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let key = format!("fan.geometry.rings[{i}].inner_radius_m");
+            let inner = c.num(&key, &r.inner_radius_m, Range::NonNegative);
+            if inner >= outer_radius_m {
+                c.relation(
+                    &key,
+                    &r.inner_radius_m,
+                    format!("an inner radius < fan.geometry.outer_radius_m = {outer_radius_m}"),
+                );
+            }
+            Ring {
+                length_m: c.num(
+                    &format!("fan.geometry.rings[{i}].length_m"),
+                    &r.length_m,
+                    Range::Positive,
+                ),
+                inner_radius_m: inner,
+            }
+        })
+        .collect();
+    FanGeometry {
+        motor_inertia_kgm2: c.num(
+            "fan.geometry.motor_inertia_kgm2",
+            &g.motor_inertia_kgm2,
+            Range::NonNegative,
+        ),
+        steel_density_kg_m3: c.num(
+            "fan.geometry.steel_density_kg_m3",
+            &g.steel_density_kg_m3,
+            Range::Positive,
+        ),
+        outer_radius_m,
+        sheet_thickness_m: c.num(
+            "fan.geometry.sheet_thickness_m",
+            &g.sheet_thickness_m,
+            Range::NonNegative,
+        ),
+        rings,
+    }
+}
+
+fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
+    let period_s = c.num("hydraulic.period_s", &h.period_s, Range::Positive);
+    let consumers = h
+        .consumers
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let key = format!("hydraulic.consumers[{i}]");
+            if f.name.get_ref().trim().is_empty() {
+                c.push(
+                    f.name.span(),
+                    &format!("{key}.name"),
+                    "\"\"".into(),
+                    "a non-empty consumer name".into(),
+                );
+            }
+            let load = match (&f.power_kw, &f.pulses) {
+                (Some(p), None) => ConsumerLoad::Continuous {
+                    power_w: kw_to_w(c.num(&format!("{key}.power_kw"), p, Range::NonNegative)),
+                },
+                (None, Some(pulses)) => ConsumerLoad::Intermittent {
+                    pulses: pulses
+                        .iter()
+                        .enumerate()
+                        .map(|(j, p)| {
+                            let pk = format!("{key}.pulses[{j}]");
+                            let start_s = c.num(&format!("{pk}.start_s"), &p.start_s, Range::NonNegative);
+                            let duration_s =
+                                c.num(&format!("{pk}.duration_s"), &p.duration_s, Range::Positive);
+                            if start_s + duration_s > period_s {
+                                c.relation(
+                                    &format!("{pk}.duration_s"),
+                                    &p.duration_s,
+                                    format!("start_s + duration_s <= hydraulic.period_s = {period_s}"),
+                                );
+                            }
+                            Pulse {
+                                start_s,
+                                duration_s,
+                                power_w: kw_to_w(c.num(
+                                    &format!("{pk}.power_kw"),
+                                    &p.power_kw,
+                                    Range::NonNegative,
+                                )),
+                            }
+                        })
+                        .collect(),
+                },
+                _ => {
+                    c.push(
+                        f.name.span(),
+                        &key,
+                        format!("{:?}", f.name.get_ref()),
+                        "exactly one of power_kw (continuous) or pulses (intermittent)".into(),
+                    );
+                    ConsumerLoad::Continuous { power_w: f64::NAN }
+                }
+            };
+            Consumer {
+                name: f.name.get_ref().clone(),
+                load,
+            }
+        })
+        .collect();
+    HydraulicStudy {
+        pump_speed_rad_s: rpm_to_rad_s(c.num("hydraulic.pump_speed_rpm", &h.pump_speed_rpm, Range::Positive)),
+        scenario: HydraulicScenario {
+            name: "study".into(),
+            period_s,
+            consumers,
+        },
+        motors: c.selection("hydraulic.motors", &h.motors),
+    }
+}
+
+fn list(c: &mut Checker<'_>, key: &str, l: &Spanned<Vec<f64>>, range: Range) -> Vec<f64> {
+    if l.get_ref().is_empty() {
+        c.push(l.span(), key, "[]".into(), "a non-empty list".into());
+    }
+    for &v in l.get_ref() {
+        if !range.accepts(v) {
+            c.push(l.span(), key, format!("{v}"), format!("every entry {}", range.describe()));
+        }
+    }
+    l.get_ref().clone()
+}
+
+fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettings {
+    let road_profiles = match &s.road_profiles {
+        Some(n) if (1..=100_000).contains(n.get_ref()) => *n.get_ref() as u32,
+        Some(n) => {
+            c.push(n.span(), "sweep.road_profiles", n.get_ref().to_string(), "an integer in [1, 100000]".into());
+            1
+        }
+        None => 1,
+    };
+    let seed = match &s.seed {
+        Some(n) if *n.get_ref() >= 0 => *n.get_ref() as u64,
+        Some(n) => {
+            c.push(n.span(), "sweep.seed", n.get_ref().to_string(), "an integer >= 0".into());
+            0
+        }
+        None => 0,
+    };
+    SweepSettings {
+        gear_ratio_step: c.opt("sweep.gear_ratio_step", &s.gear_ratio_step, Range::Positive, 0.5),
+        fan_set_points_rad_s: match &s.fan_set_points_rpm {
+            Some(l) => list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
+                .into_iter()
+                .map(rpm_to_rad_s)
+                .collect(),
+            None => vec![fan.set_point_rad_s],
+        },
+        fan_open_fractions: match &s.fan_open_fractions {
+            Some(l) => list(c, "sweep.fan_open_fractions", l, Range::Fraction),
+            None => vec![fan.duty.open_fraction],
+        },
+        road_profiles,
+        seed,
+    }
+}
