@@ -1,42 +1,188 @@
 //! The motor catalog: a CSV file, one row per motor variant, units in the header names.
 //!
 //! Reading is in two steps, so that no unvalidated value reaches the physics:
-//! [`MotorRecord`] is one raw CSV row (plain serde data); `Motor::try_from(MotorRecord)`
-//! checks every invariant and converts to SI. [`Catalog::load`] reads a whole file and reports
-//! every bad row at once.
+//! [`MotorRecord`] is one raw CSV row (plain serde data, every cell as text);
+//! `Motor::try_from(MotorRecord)` parses and checks every cell and converts to SI.
+//! [`Catalog::load`] reads a whole file and reports every problem of every bad row at once,
+//! each with the file name and the 1-based physical line (quoted newlines are counted).
+//!
+//! The format (columns, units, accepted ranges) is documented in `catalogs/README.md`.
 
+mod error;
 pub mod motor;
 mod record;
 
+pub use error::{CatalogError, CatalogWarning, RowProblem, RowProblemKind, WarningKind};
 pub use motor::{Cooling, Motor, Role};
-pub use record::MotorRecord;
+pub use record::{
+    COLUMNS, FieldProblem, FieldProblemKind, MotorRecord, OPTIONAL_COLUMNS, RecordError,
+};
 
+use std::collections::HashMap;
+use std::io::Read;
 use std::path::Path;
+
+use crate::units::w_to_kw;
+
+/// Relative tolerance between `cont_power_kw` and `cont_torque_nm × base_speed` above which
+/// [`WarningKind::ContPowerMismatch`] is raised.
+pub const CONT_POWER_TOLERANCE: f64 = 0.15;
+
+/// Relative margin by which `peak_power_kw` may exceed `peak_torque_nm × max_speed` (rounding
+/// of catalog values) before [`WarningKind::PeakPowerUnreachable`] is raised.
+pub const PEAK_POWER_MARGIN: f64 = 0.01;
 
 /// A validated catalog.
 #[derive(Debug, Clone)]
 pub struct Catalog {
+    name: String,
     motors: Vec<Motor>,
-}
-
-/// Errors of the catalog layer.
-#[derive(Debug, thiserror::Error)]
-pub enum CatalogError {
-    /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
-    Io {
-        /// File path.
-        path: String,
-        /// Cause.
-        source: std::io::Error,
-    },
+    warnings: Vec<CatalogWarning>,
 }
 
 impl Catalog {
-    /// Reads and validates the catalog at `path`.
+    /// Reads and validates the catalog at `path`. Messages name the file as `path` displays.
     pub fn load(path: &Path) -> Result<Catalog, CatalogError> {
-        let _ = path;
-        unimplemented!("catalog loader")
+        let name = path.display().to_string();
+        let file = std::fs::File::open(path).map_err(|source| CatalogError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        Catalog::from_reader(&name, file)
+    }
+
+    /// Reads and validates a catalog from `r`; `name` is used in messages in place of a path.
+    pub fn from_reader(name: &str, r: impl Read) -> Result<Catalog, CatalogError> {
+        let path = name.to_owned();
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(csv::Trim::All)
+            .from_reader(r);
+        let mut rec = csv::ByteRecord::new();
+
+        // Header.
+        match rdr.read_byte_record(&mut rec) {
+            Ok(true) => {}
+            Ok(false) => return Err(CatalogError::NoHeader { path }),
+            Err(e) => return Err(csv_fatal(path, e)),
+        }
+        let header_line = line_of(&rec);
+        let mut header: Vec<String> = Vec::with_capacity(rec.len());
+        for (i, field) in rec.iter().enumerate() {
+            match std::str::from_utf8(field) {
+                Ok(s) => header.push(s.to_owned()),
+                Err(_) => {
+                    return Err(CatalogError::HeaderNotUtf8 {
+                        path,
+                        line: header_line,
+                        field: i + 1,
+                        lossy: String::from_utf8_lossy(field).into_owned(),
+                    });
+                }
+            }
+        }
+        check_columns(&path, header_line, &header)?;
+        let headers = csv::StringRecord::from(header);
+
+        // Rows.
+        let mut problems: Vec<RowProblem> = Vec::new();
+        let mut motors: Vec<Motor> = Vec::new();
+        let mut lines: Vec<u64> = Vec::new();
+        let mut first_line_of_id: HashMap<String, u64> = HashMap::new();
+        loop {
+            match rdr.read_byte_record(&mut rec) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => return Err(csv_fatal(path, e)),
+            }
+            let line = line_of(&rec);
+            let mut push = |kind| problems.push(RowProblem { line, kind });
+
+            if rec.len() != headers.len() {
+                push(RowProblemKind::FieldCount {
+                    expected: headers.len(),
+                    found: rec.len(),
+                });
+                continue;
+            }
+            let mut fields: Vec<&str> = Vec::with_capacity(rec.len());
+            let mut utf8_ok = true;
+            for (column, field) in headers.iter().zip(rec.iter()) {
+                match std::str::from_utf8(field) {
+                    Ok(s) => fields.push(s),
+                    Err(_) => {
+                        utf8_ok = false;
+                        push(RowProblemKind::NotUtf8 {
+                            column: column.to_owned(),
+                            lossy: String::from_utf8_lossy(field).into_owned(),
+                        });
+                    }
+                }
+            }
+            if !utf8_ok {
+                continue;
+            }
+            let record: MotorRecord =
+                match csv::StringRecord::from(fields).deserialize(Some(&headers)) {
+                    Ok(r) => r,
+                    Err(e) => {
+                        push(RowProblemKind::Csv(e.to_string()));
+                        continue;
+                    }
+                };
+
+            let id = record.id.clone();
+            if !id.is_empty() {
+                if let Some(&first_line) = first_line_of_id.get(&id) {
+                    push(RowProblemKind::DuplicateId {
+                        id: id.clone(),
+                        first_line,
+                    });
+                } else {
+                    first_line_of_id.insert(id, line);
+                }
+            }
+            match Motor::try_from(record) {
+                Ok(m) => {
+                    motors.push(m);
+                    lines.push(line);
+                }
+                Err(e) => {
+                    for p in e.problems {
+                        push(RowProblemKind::Field(p));
+                    }
+                }
+            }
+        }
+
+        if !problems.is_empty() {
+            return Err(CatalogError::Rows { path, problems });
+        }
+        if motors.is_empty() {
+            return Err(CatalogError::Empty { path });
+        }
+        let mut warnings = Vec::new();
+        for (m, &line) in motors.iter().zip(&lines) {
+            for kind in warnings_of(m) {
+                warnings.push(CatalogWarning {
+                    path: path.clone(),
+                    line,
+                    id: m.id.clone(),
+                    kind,
+                });
+            }
+        }
+        Ok(Catalog {
+            name: path,
+            motors,
+            warnings,
+        })
+    }
+
+    /// The name given to [`Catalog::from_reader`], or the path given to [`Catalog::load`].
+    pub fn name(&self) -> &str {
+        &self.name
     }
 
     /// All motors, in file order.
@@ -47,5 +193,255 @@ impl Catalog {
     /// The motor with this id.
     pub fn get(&self, id: &str) -> Option<&Motor> {
         self.motors.iter().find(|m| m.id == id)
+    }
+
+    /// The motors fit for `role`, in file order.
+    pub fn by_role(&self, role: Role) -> impl Iterator<Item = &Motor> + '_ {
+        self.motors.iter().filter(move |m| m.has_role(role))
+    }
+
+    /// How many motors are fit for each role, in [`Role::ALL`] order. A motor with several
+    /// roles is counted once per role.
+    pub fn count_by_role(&self) -> [(Role, usize); 3] {
+        Role::ALL.map(|r| (r, self.by_role(r).count()))
+    }
+
+    /// Warnings found while loading (suspicious but valid rows), in file order.
+    pub fn warnings(&self) -> &[CatalogWarning] {
+        &self.warnings
+    }
+}
+
+/// 1-based physical line where the record starts.
+fn line_of(rec: &csv::ByteRecord) -> u64 {
+    rec.position().map_or(0, csv::Position::line)
+}
+
+/// Turns a reader error (only I/O is possible with `flexible(true)` byte records) into an error.
+fn csv_fatal(path: String, e: csv::Error) -> CatalogError {
+    let line = e.position().map(csv::Position::line);
+    match e.into_kind() {
+        csv::ErrorKind::Io(source) => CatalogError::Io { path, source },
+        other => CatalogError::Rows {
+            path,
+            problems: vec![RowProblem {
+                line: line.unwrap_or(0),
+                kind: RowProblemKind::Csv(format!("{other:?}")),
+            }],
+        },
+    }
+}
+
+fn check_columns(path: &str, line: u64, header: &[String]) -> Result<(), CatalogError> {
+    let missing: Vec<String> = record::required_columns()
+        .filter(|c| !header.iter().any(|h| h == c))
+        .map(str::to_owned)
+        .collect();
+    let unknown: Vec<String> = header
+        .iter()
+        .filter(|h| !COLUMNS.contains(&h.as_str()))
+        .cloned()
+        .collect();
+    let mut duplicated: Vec<String> = Vec::new();
+    for (i, h) in header.iter().enumerate() {
+        if header[..i].contains(h) && !duplicated.contains(h) {
+            duplicated.push(h.clone());
+        }
+    }
+    if missing.is_empty() && unknown.is_empty() && duplicated.is_empty() {
+        Ok(())
+    } else {
+        Err(CatalogError::Columns {
+            path: path.to_owned(),
+            line,
+            missing,
+            unknown,
+            duplicated,
+        })
+    }
+}
+
+/// Consistency warnings of one valid motor.
+fn warnings_of(m: &Motor) -> Vec<WarningKind> {
+    let mut out = Vec::new();
+    let txw = m.cont_torque_nm * m.base_speed_rad_s;
+    let rel_diff = (m.cont_power_w - txw).abs() / txw;
+    if rel_diff > CONT_POWER_TOLERANCE {
+        out.push(WarningKind::ContPowerMismatch {
+            cont_power_kw: w_to_kw(m.cont_power_w),
+            torque_times_speed_kw: w_to_kw(txw),
+            rel_diff,
+        });
+    }
+    let reachable = m.peak_torque_nm * m.max_speed_rad_s;
+    if m.peak_power_w > reachable * (1.0 + PEAK_POWER_MARGIN) {
+        out.push(WarningKind::PeakPowerUnreachable {
+            peak_power_kw: w_to_kw(m.peak_power_w),
+            reachable_kw: w_to_kw(reachable),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &str = "id,manufacturer,model,variant,role,type,cooling,mass_kg,cont_torque_nm,\
+        peak_torque_nm,peak_duration_s,base_speed_rpm,max_speed_rpm,cont_power_kw,peak_power_kw,\
+        dc_voltage_v,peak_eff_pct,rotor_inertia_kgm2,thermal_time_const_s,max_winding_temp_c,\
+        source,assumed,notes";
+
+    fn row(id: &str, mass: &str) -> String {
+        format!(
+            "{id},EMRAX,EMRAX 268,MV CC,traction,axial-flux PMSM,air+liquid,{mass},250,500,2,\
+             4087,4500,107,200,650,98,0.0922,203,120,https://example.org,base_speed_rpm,"
+        )
+    }
+
+    fn load(text: &str) -> Result<Catalog, CatalogError> {
+        Catalog::from_reader("t.csv", text.as_bytes())
+    }
+
+    fn err(text: &str) -> String {
+        match load(text) {
+            Ok(_) => panic!("expected an error"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn loads_and_queries() {
+        let text = format!(
+            "{HEADER}\n{}\n{}\n",
+            row("a", "20"),
+            row("b", "21").replace(",traction,", ",fan|hydraulic,")
+        );
+        let cat = load(&text).expect("valid");
+        assert_eq!(cat.name(), "t.csv");
+        assert_eq!(cat.motors().len(), 2);
+        assert!(cat.get("b").is_some() && cat.get("c").is_none());
+        assert_eq!(
+            cat.count_by_role(),
+            [(Role::Traction, 1), (Role::Fan, 1), (Role::Hydraulic, 1)]
+        );
+        assert_eq!(
+            cat.by_role(Role::Fan)
+                .map(|m| m.id.as_str())
+                .collect::<Vec<_>>(),
+            ["b"]
+        );
+        assert!(cat.warnings().is_empty(), "{:?}", cat.warnings());
+    }
+
+    #[test]
+    fn optional_columns_may_be_absent() {
+        let header = HEADER.replace(",variant", "").replace(",notes", "");
+        let r = row("a", "20").replace(",MV CC", "");
+        let r = r.strip_suffix(',').unwrap_or(&r);
+        assert!(load(&format!("{header}\n{r}\n")).is_ok());
+    }
+
+    #[test]
+    fn missing_unknown_and_duplicate_columns_in_one_error() {
+        let header = HEADER
+            .replace(",mass_kg", ",weight")
+            .replace(",source", ",source,source");
+        let e = err(&format!("{header}\n"));
+        assert!(
+            e.contains("t.csv:1: missing required column \"mass_kg\""),
+            "{e}"
+        );
+        assert!(e.contains("t.csv:1: unknown column \"weight\""), "{e}");
+        assert!(
+            e.contains("t.csv:1: column \"source\" appears more than once"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_bad_row_is_reported_with_its_line() {
+        let text = format!(
+            "{HEADER}\n{}\n{}\n{}\n{}\n",
+            row("a", "-3"),
+            row("b", "20"),
+            row("c", "abc"),
+            row("a", "20")
+        );
+        let e = err(&text);
+        assert!(
+            e.contains(
+                r#"t.csv:2: column mass_kg: value "-3" is out of range: expected a number > 0"#
+            ),
+            "{e}"
+        );
+        assert!(
+            e.contains(r#"t.csv:4: column mass_kg: value "abc" is not a number"#),
+            "{e}"
+        );
+        assert!(
+            e.contains(r#"t.csv:5: column id: value "a" is a duplicate: the same id is on line 2"#),
+            "{e}"
+        );
+        assert!(e.starts_with("t.csv: 3 problem(s) in 3 row(s)"), "{e}");
+    }
+
+    #[test]
+    fn quoted_newline_keeps_physical_lines() {
+        let first = row("a", "20").replacen("MV CC", "\"MV\nCC\"", 1);
+        let text = format!("{HEADER}\n{first}\n{}\n", row("b", "0"));
+        let e = err(&text);
+        assert!(e.contains("t.csv:4: column mass_kg"), "{e}");
+    }
+
+    #[test]
+    fn empty_and_header_only() {
+        assert!(matches!(load(""), Err(CatalogError::NoHeader { .. })));
+        assert!(matches!(
+            load(&format!("{HEADER}\n")),
+            Err(CatalogError::Empty { .. })
+        ));
+        assert!(err(HEADER).contains("no motors"));
+    }
+
+    #[test]
+    fn short_row_and_bad_utf8() {
+        let text = format!("{HEADER}\na,b,c\n");
+        assert!(err(&text).contains("t.csv:2: wrong number of fields: found 3, expected 23"));
+        let mut bytes = format!("{HEADER}\n{}\n", row("a", "20")).into_bytes();
+        let pos = bytes.len() - 40;
+        bytes[pos] = 0xff;
+        let e = match Catalog::from_reader("t.csv", &bytes[..]) {
+            Ok(_) => panic!("expected an error"),
+            Err(e) => e.to_string(),
+        };
+        assert!(
+            e.contains("t.csv:2: column ") && e.contains("not valid UTF-8"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn warnings_for_inconsistent_power() {
+        // 250 N·m × 4087 rpm = 107 kW; claim 150 kW continuous, and 300 kW peak while
+        // 500 N·m × 4500 rpm = 235.6 kW.
+        let r = row("a", "20").replace(",107,200,", ",150,300,");
+        let cat = load(&format!("{HEADER}\n{r}\n")).expect("valid");
+        let w: Vec<String> = cat.warnings().iter().map(ToString::to_string).collect();
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(
+            w[0].starts_with("t.csv:2: warning: motor \"a\": cont_power_kw 150.000 kW"),
+            "{w:?}"
+        );
+        assert!(
+            w[1].contains("peak_power_kw 300.000 kW is unreachable"),
+            "{w:?}"
+        );
+    }
+
+    #[test]
+    fn load_reports_missing_file() {
+        let e = Catalog::load(Path::new("/nonexistent/motors.csv"));
+        assert!(matches!(e, Err(CatalogError::Io { .. })));
     }
 }
