@@ -478,13 +478,20 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
             }
         })
         .collect();
+    let scenario = HydraulicScenario {
+        name: "study".into(),
+        period_s,
+        consumers,
+    };
+    // Overlapping pulses of one consumer and similar cross-checks live with the physics.
+    if c.problems.is_empty() {
+        if let Err(e) = scenario.validate() {
+            c.relation("hydraulic.period_s", &h.period_s, format!("a consistent consumer set: {e}"));
+        }
+    }
     HydraulicStudy {
         pump_speed_rad_s: rpm_to_rad_s(c.num("hydraulic.pump_speed_rpm", &h.pump_speed_rpm, Range::Positive)),
-        scenario: HydraulicScenario {
-            name: "study".into(),
-            period_s,
-            consumers,
-        },
+        scenario,
         motors: c.selection("hydraulic.motors", &h.motors),
     }
 }

@@ -1,0 +1,256 @@
+//! The reference calculation: the paper's sizing of each drive, for the study's values.
+//!
+//! This is what the paper computes in sections 2–4 (and what `summary.json` reports): the
+//! traction motor's gradeability and top speed, the fan's ventilation factors, RMS torque,
+//! run-up time, inertia and highest allowed speed, and the hydraulic RMS and peak powers.
+//! Plain data in (a validated [`Study`] and [`Catalog`]), plain data out; no I/O.
+
+use serde::Serialize;
+
+use crate::PhysicsError;
+use crate::catalog::{Catalog, Motor, Role};
+use crate::fan::{self, SpeedRegime};
+use crate::hydraulic;
+use crate::study::{FanInertia, FanStudy, Study};
+use crate::units::{rad_s_to_rpm, w_to_kw};
+
+/// Errors of the reference calculation and screening layer.
+#[derive(Debug, thiserror::Error)]
+pub enum SizingError {
+    /// A study names a motor the catalog does not have.
+    #[error("study key `{key}`: motor {id:?} is not in the catalog {catalog}")]
+    UnknownMotor {
+        /// The study key.
+        key: &'static str,
+        /// The id as written.
+        id: String,
+        /// The catalog path.
+        catalog: String,
+    },
+    /// A study names a motor whose catalog role does not fit the drive.
+    #[error("study key `{key}`: motor {id:?} has roles {roles}, not {role}")]
+    WrongRole {
+        /// The study key.
+        key: &'static str,
+        /// Motor id.
+        id: String,
+        /// The motor's roles.
+        roles: String,
+        /// The role needed.
+        role: Role,
+    },
+    /// A physics computation could not give a number.
+    #[error("{context}: {source}")]
+    Physics {
+        /// What was being computed.
+        context: String,
+        /// Cause.
+        source: PhysicsError,
+    },
+}
+
+/// Attaches what was being computed to a physics error.
+pub(crate) fn ctx<T>(r: Result<T, PhysicsError>, context: &str) -> Result<T, SizingError> {
+    r.map_err(|source| SizingError::Physics {
+        context: context.to_string(),
+        source,
+    })
+}
+
+/// Looks up a motor named by a study key and checks its role.
+pub fn motor_for<'a>(
+    catalog: &'a Catalog,
+    key: &'static str,
+    id: &str,
+    role: Role,
+) -> Result<&'a Motor, SizingError> {
+    let m = catalog.get(id).ok_or_else(|| SizingError::UnknownMotor {
+        key,
+        id: id.to_string(),
+        catalog: catalog.name().to_string(),
+    })?;
+    if !m.has_role(role) {
+        return Err(SizingError::WrongRole {
+            key,
+            id: id.to_string(),
+            roles: m.roles.iter().map(|r| r.as_str()).collect::<Vec<_>>().join("|"),
+            role,
+        });
+    }
+    Ok(m)
+}
+
+/// Total rotating inertia of the fan, kg·m². With a geometry (eq. 9), `motor_inertia_kgm2`
+/// replaces the geometry's motor inertia when a catalog motor is given; a total value is used
+/// as it is (it already includes a motor).
+pub fn fan_inertia_kgm2(
+    fan: &FanStudy,
+    motor_inertia_kgm2: Option<f64>,
+) -> Result<f64, PhysicsError> {
+    match &fan.inertia {
+        FanInertia::Total(j) => Ok(*j),
+        FanInertia::Geometry(g) => {
+            let mut g = g.clone();
+            if let Some(j) = motor_inertia_kgm2 {
+                g.motor_inertia_kgm2 = j;
+            }
+            fan::inertia_kgm2(&g)
+        }
+    }
+}
+
+/// Highest allowed fan speed set-point for a motor of continuous torque `cont_torque_nm` and
+/// corner speed `corner_speed_rad_s`: eq. (10), or eq. (11) above the corner. Closed form when
+/// the acceleration fraction is fixed; the numeric twin when the run-up comes from eq. (8).
+pub fn fan_allowed_speed(
+    fan: &FanStudy,
+    duty: &fan::FanDuty,
+    cont_torque_nm: f64,
+    corner_speed_rad_s: f64,
+    inertia_kgm2: f64,
+) -> Result<fan::AllowedSpeed, PhysicsError> {
+    match duty.accel_fraction {
+        Some(_) => fan::allowed_speed(
+            &fan.load,
+            duty,
+            cont_torque_nm,
+            fan.rated_speed_rad_s,
+            corner_speed_rad_s,
+        ),
+        None => fan::allowed_speed_numeric(
+            &fan.load,
+            duty,
+            cont_torque_nm,
+            corner_speed_rad_s,
+            inertia_kgm2,
+        ),
+    }
+}
+
+/// The fan's reference figures (section 3), in the units of their names.
+#[derive(Debug, Clone, Serialize)]
+pub struct FanReference {
+    /// Eq. (5), damper open.
+    pub k1_nms2_per_rad2: f64,
+    /// Eq. (5), damper closed.
+    pub k2_nms2_per_rad2: f64,
+    /// The set-point of the RMS figure.
+    pub set_point_rpm: f64,
+    /// Eq. (6) over the damper cycle at the set-point.
+    pub rms_torque_nm: f64,
+    /// Load torque at the set-point with the damper open.
+    pub load_torque_open_nm: f64,
+    /// Motor torque during the run-up.
+    pub accel_torque_nm: f64,
+    /// Eq. (8): run-up from standstill to the set-point at the acceleration torque.
+    pub accel_time_s: f64,
+    /// Run-up time as a fraction of the damper period.
+    pub accel_time_fraction: f64,
+    /// Eq. (9) (or the study's total).
+    pub inertia_kgm2: f64,
+    /// Eq. (10): highest set-point for the study's `[fan.rating]` continuous torque.
+    pub n_max_rpm: Option<f64>,
+    /// Eq. (11) with the study's corner speed (equal to eq. (10) when that is below it).
+    pub n_max_field_weakening_rpm: Option<f64>,
+    /// Which equation limits the allowed speed at that corner speed.
+    pub n_max_regime: Option<String>,
+}
+
+/// Section 3 of the paper for the study's fan.
+pub fn fan_reference(fan: &FanStudy) -> Result<FanReference, SizingError> {
+    let inertia = ctx(fan_inertia_kgm2(fan, None), "fan inertia, eq. (9)")?;
+    let w = fan.set_point_rad_s;
+    let rms = ctx(
+        fan::rms_torque_nm(&fan.load, &fan.duty, w, inertia),
+        "fan RMS torque, eq. (6)",
+    )?;
+    let open_nm = fan::load_torque_nm(fan.load.k_open, w);
+    let accel_nm = fan.duty.accel_torque_factor * open_nm;
+    let t_acc = ctx(
+        fan::accel_time_s(inertia, accel_nm, fan.load.k_open, 0.0, w),
+        "fan run-up time, eq. (8)",
+    )?;
+    let (n_max, n_fw, regime) = match fan.rating {
+        None => (None, None, None),
+        Some(r) => {
+            let n10 = ctx(
+                match fan.duty.accel_fraction {
+                    Some(_) => fan::n_max_rad_s(
+                        &fan.load,
+                        &fan.duty,
+                        r.cont_torque_nm,
+                        fan.rated_speed_rad_s,
+                    ),
+                    None => fan::n_max_numeric_rad_s(&fan.load, &fan.duty, r.cont_torque_nm, inertia),
+                },
+                "fan n_max, eq. (10)",
+            )?;
+            let allowed = ctx(
+                fan_allowed_speed(fan, &fan.duty, r.cont_torque_nm, r.corner_speed_rad_s, inertia),
+                "fan n_max with field weakening, eq. (11)",
+            )?;
+            let regime = match allowed.regime {
+                SpeedRegime::ConstantTorque => "eq. (10): below the corner speed",
+                SpeedRegime::FieldWeakening => "eq. (11): field weakening above the corner speed",
+            };
+            (
+                Some(rad_s_to_rpm(n10)),
+                Some(rad_s_to_rpm(allowed.speed_rad_s)),
+                Some(regime.to_string()),
+            )
+        }
+    };
+    Ok(FanReference {
+        k1_nms2_per_rad2: fan.load.k_open,
+        k2_nms2_per_rad2: fan.load.k_damped,
+        set_point_rpm: rad_s_to_rpm(w),
+        rms_torque_nm: rms,
+        load_torque_open_nm: open_nm,
+        accel_torque_nm: accel_nm,
+        accel_time_s: t_acc,
+        accel_time_fraction: t_acc / fan.duty.period_s,
+        inertia_kgm2: inertia,
+        n_max_rpm: n_max,
+        n_max_field_weakening_rpm: n_fw,
+        n_max_regime: regime,
+    })
+}
+
+/// The hydraulic reference figures (section 4), kW.
+#[derive(Debug, Clone, Serialize)]
+pub struct HydraulicReference {
+    /// Σ of the continuous consumers' powers (P_RMS,C).
+    pub p_rms_continuous_kw: f64,
+    /// Eq. (12) over the intermittent consumers (P_RMS,I).
+    pub p_rms_intermittent_kw: f64,
+    /// Peak of the summed intermittent profile (P_MAX,I).
+    pub p_peak_intermittent_kw: f64,
+    /// Eq. (12): Σ of every consumer's RMS power (P_RMS).
+    pub p_rms_total_kw: f64,
+    /// True RMS of the summed power profile (≤ `p_rms_total_kw`).
+    pub p_rms_of_sum_kw: f64,
+    /// True RMS of the summed intermittent profile (≤ `p_rms_intermittent_kw`).
+    pub p_rms_of_intermittent_sum_kw: f64,
+    /// Peak of the summed total profile: what the pump motor must deliver at once.
+    pub p_peak_total_kw: f64,
+    /// Pump speed at which the motor delivers it.
+    pub pump_speed_rpm: f64,
+}
+
+/// Section 4 of the paper for the study's consumers.
+pub fn hydraulic_reference(study: &Study) -> Result<HydraulicReference, SizingError> {
+    let h = ctx(
+        hydraulic::size(&study.hydraulic.scenario),
+        "hydraulic RMS power, eq. (12)",
+    )?;
+    Ok(HydraulicReference {
+        p_rms_continuous_kw: w_to_kw(h.p_rms_continuous_w),
+        p_rms_intermittent_kw: w_to_kw(h.p_rms_intermittent_w),
+        p_peak_intermittent_kw: w_to_kw(h.p_peak_intermittent_w),
+        p_rms_total_kw: w_to_kw(h.p_rms_total_w),
+        p_rms_of_sum_kw: w_to_kw(h.p_rms_of_sum_w),
+        p_rms_of_intermittent_sum_kw: w_to_kw(h.p_rms_of_intermittent_sum_w),
+        p_peak_total_kw: w_to_kw(h.p_peak_total_w),
+        pump_speed_rpm: rad_s_to_rpm(study.hydraulic.pump_speed_rad_s),
+    })
+}
