@@ -9,9 +9,9 @@
 //! a function says otherwise. A positive motor torque drives the vehicle forward (motoring); a
 //! negative one brakes it (regenerating), see [`traction_force_n`].
 //!
-//! *Submodules.* [`road_load`] (eq. 1 and the equivalent mass), [`force`] (eq. 2),
+//! *Submodules.* [`mod@road_load`] (eq. 1 and the equivalent mass), [`force`] (eq. 2),
 //! [`gradeability`] (eq. 3, corrected), [`required`] (required torque, Figs. 1–2),
-//! [`top_speed`], [`ratio_range`] (usable gear-ratio interval), [`sensitivity`]
+//! [`top_speed`], [`ratio_range`] (usable gear-ratio interval), [`mod@sensitivity`]
 //! (c_rr × η_gbx table). Everything is re-exported here.
 
 pub mod force;

@@ -117,7 +117,7 @@ fn one_requirement(
 ///
 /// *Assumptions.* Steady state (no acceleration, so rotor inertia is irrelevant); constant
 /// gearbox efficiency `efficiency` in the motoring direction; rolling resistance as in
-/// [`super::road_load`]; no adhesion limit.
+/// [`super::road_load()`]; no adhesion limit.
 ///
 /// *Errors.* Only [`PhysicsError::Invalid`] for bad inputs; an unusable motor is an empty
 /// range.
