@@ -85,12 +85,15 @@ pub struct Requirements {
 
 /// Rolling-resistance coefficient used in place of Table 1's misprinted c_rr = 0.317.
 ///
-/// 0.015 is the upper end of asphalt values for truck and light-truck tyres (Wong, *Theory of
-/// Ground Vehicles*, Table 1.1: truck tyres on concrete/asphalt 0.006–0.010, car tyres 0.013),
-/// raised to cover rough urban pavement, kerbs and the low inflation of a sweeper's small
-/// wheels. With η_gbx = [`PAPER_GEARBOX_EFFICIENCY`] it makes the paper's chosen 250/500 N·m
-/// motor at i = 10 climb about 15.7 % continuously and 34 % intermittently at 5 km/h,
-/// which is what the paper concludes (more than 14 % and more than 30 %).
+/// Published values for pneumatic tyres: truck tyres on asphalt 0.006–0.010, ordinary car
+/// tyres on concrete, new asphalt or small cobbles 0.010–0.015, car tyres on tar/asphalt 0.02
+/// (Engineering ToolBox, "Rolling Resistance"); new asphalt 0.01, worn asphalt 0.02 (Carvill,
+/// *Mechanical Engineer's Data Handbook*). A sweeper runs on light-truck tyres of 0.317 m
+/// rolling radius over urban pavement, kerb edges and cobbles at walking pace, so 0.015 —
+/// the upper end of the sound-pavement range — is taken. With η_gbx =
+/// [`PAPER_GEARBOX_EFFICIENCY`] it makes the paper's chosen 250/500 N·m motor at i = 10
+/// climb 15.7 % continuously and 34.4 % intermittently at 5 km/h, which is what the paper
+/// concludes ("more than 14 %" and "more than 30 %") and meets its 15 %/30 % requirement.
 pub const PAPER_C_RR: f64 = 0.015;
 
 /// Gearbox efficiency η_gbx (not given in the paper): 0.95 for a two-stage reduction of

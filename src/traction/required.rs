@@ -19,7 +19,9 @@ const MAX_POINTS: usize = 1_000_000;
 /// does not pass through the gearbox, so η does not act on it (see
 /// [`super::equivalent_mass_kg`]); with `a = 0` this is exactly `T₂(road load)`.
 ///
-/// *Assumptions.* As for [`road_load`] (rolling resistance at v = 0 takes its forward value).
+/// *Assumptions.* Forward driving, v ≥ 0 (the η convention of eq. (2) follows the power flow
+/// of forward driving); otherwise as for [`road_load`] (rolling resistance at v = 0 takes its
+/// forward value).
 ///
 /// *Units.* kg·m², m/s, rad, m/s² in; N·m out.
 pub fn required_motor_torque_nm(
