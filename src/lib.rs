@@ -32,6 +32,8 @@ pub mod output;
 pub mod paper;
 mod physics_error;
 pub mod reference;
+pub mod run;
+pub mod screen;
 pub mod study;
 pub mod traction;
 pub mod units;

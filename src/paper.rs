@@ -56,13 +56,17 @@ pub const PAPER_VALUES: &[PaperValue] = &[
     PaperValue {
         key: "fan.k1_nms2_per_rad2",
         value: 2.94e-4,
-        relation: Relation::Within { tolerance: 0.005e-4 },
+        relation: Relation::Within {
+            tolerance: 0.005e-4,
+        },
         source: "eq. (5)",
     },
     PaperValue {
         key: "fan.k2_nms2_per_rad2",
         value: 2.06e-4,
-        relation: Relation::Within { tolerance: 0.005e-4 },
+        relation: Relation::Within {
+            tolerance: 0.005e-4,
+        },
         source: "eq. (5)",
     },
     PaperValue {
@@ -171,7 +175,10 @@ mod tests {
         let get = |k: &str| rows.iter().find(|r| r.key == k).unwrap();
         assert!(get("fan.rms_torque_nm").agrees);
         assert!(!get("traction.gradeability_cont_pct").agrees);
-        assert!(!get("fan.k1_nms2_per_rad2").agrees, "missing values never agree");
+        assert!(
+            !get("fan.k1_nms2_per_rad2").agrees,
+            "missing values never agree"
+        );
         let d = get("fan.rms_torque_nm").difference.unwrap();
         assert!((d - 0.05).abs() < 1e-12);
     }

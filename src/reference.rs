@@ -73,7 +73,12 @@ pub fn motor_for<'a>(
         return Err(SizingError::WrongRole {
             key,
             id: id.to_string(),
-            roles: m.roles.iter().map(|r| r.as_str()).collect::<Vec<_>>().join("|"),
+            roles: m
+                .roles
+                .iter()
+                .map(|r| r.as_str())
+                .collect::<Vec<_>>()
+                .join("|"),
             role,
         });
     }
@@ -181,12 +186,20 @@ pub fn fan_reference(fan: &FanStudy) -> Result<FanReference, SizingError> {
                         r.cont_torque_nm,
                         fan.rated_speed_rad_s,
                     ),
-                    None => fan::n_max_numeric_rad_s(&fan.load, &fan.duty, r.cont_torque_nm, inertia),
+                    None => {
+                        fan::n_max_numeric_rad_s(&fan.load, &fan.duty, r.cont_torque_nm, inertia)
+                    }
                 },
                 "fan n_max, eq. (10)",
             )?;
             let allowed = ctx(
-                fan_allowed_speed(fan, &fan.duty, r.cont_torque_nm, r.corner_speed_rad_s, inertia),
+                fan_allowed_speed(
+                    fan,
+                    &fan.duty,
+                    r.cont_torque_nm,
+                    r.corner_speed_rad_s,
+                    inertia,
+                ),
                 "fan n_max with field weakening, eq. (11)",
             )?;
             let regime = match allowed.regime {
@@ -252,5 +265,133 @@ pub fn hydraulic_reference(study: &Study) -> Result<HydraulicReference, SizingEr
         p_rms_of_intermittent_sum_kw: w_to_kw(h.p_rms_of_intermittent_sum_w),
         p_peak_total_kw: w_to_kw(h.p_peak_total_w),
         pump_speed_rpm: rad_s_to_rpm(study.hydraulic.pump_speed_rad_s),
+    })
+}
+
+/// One cell of the c_rr × η_gbx gradeability table, percent.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SensitivityRow {
+    /// Rolling-resistance coefficient.
+    pub c_rr: f64,
+    /// Gearbox efficiency.
+    pub gearbox_efficiency: f64,
+    /// Continuous gradeability at the cleaning speed.
+    pub gradeability_cont_pct: f64,
+    /// Peak gradeability at the cleaning speed.
+    pub gradeability_peak_pct: f64,
+}
+
+/// The c_rr values of the sensitivity table.
+pub const SENSITIVITY_C_RR: [f64; 3] = [0.01, 0.015, 0.02];
+/// The gearbox efficiencies of the sensitivity table.
+pub const SENSITIVITY_EFFICIENCY: [f64; 3] = [0.90, 0.95, 0.97];
+
+/// The traction reference figures (section 2) for the study's reference motor at the nominal
+/// gear ratio.
+#[derive(Debug, Clone, Serialize)]
+pub struct TractionReference {
+    /// Catalog id of the reference motor.
+    pub motor_id: String,
+    /// Nominal gear ratio.
+    pub gear_ratio: f64,
+    /// Eq. (3) with the continuous torque, at the cleaning speed.
+    pub gradeability_cont_pct: f64,
+    /// Eq. (3) with the peak torque, at the cleaning speed.
+    pub gradeability_peak_pct: f64,
+    /// Top speed on the flat with the continuous envelope.
+    pub top_speed_kmh: f64,
+    /// What limits the top speed (motor speed, torque or power).
+    pub top_speed_limit: String,
+    /// Motor torque to hold 15 % at the cleaning speed (Fig. 1).
+    pub required_torque_nm_at_15pct: f64,
+    /// Motor torque to hold 30 % at the cleaning speed (Fig. 1).
+    pub required_torque_nm_at_30pct: f64,
+    /// Motor torque to hold the continuous-grade requirement at the cleaning speed.
+    pub required_torque_nm_at_cont_grade: f64,
+    /// Motor torque to hold the peak-grade requirement at the cleaning speed.
+    pub required_torque_nm_at_peak_grade: f64,
+    /// Smallest gear ratio meeting all traction requirements with this motor (whatever gear
+    /// ratios the gearbox offers).
+    pub usable_ratio_min: Option<f64>,
+    /// Largest gear ratio meeting all traction requirements with this motor.
+    pub usable_ratio_max: Option<f64>,
+    /// What sets each end of the usable range (or why it is empty).
+    pub usable_ratio_binding: String,
+    /// Gradeability for c_rr ∈ {0.01, 0.015, 0.02} × η ∈ {0.90, 0.95, 0.97}.
+    pub sensitivity: Vec<SensitivityRow>,
+}
+
+/// Section 2 of the paper for the study's reference traction motor.
+pub fn traction_reference(study: &Study, motor: &Motor) -> Result<TractionReference, SizingError> {
+    use crate::traction;
+    use crate::units::{grade_pct_to_rad, m_s_to_kmh};
+    let (v, g, req) = (&study.vehicle, &study.gearbox, &study.requirements);
+    let (cont, peak) = (motor.continuous_envelope(), motor.peak_envelope());
+    let v_clean = req.cleaning_speed_m_s;
+    let grade = |env| {
+        ctx(
+            traction::gradeability_envelope_rad(v, g, env, v_clean),
+            "gradeability, eq. (3)",
+        )
+        .map(crate::units::rad_to_grade_pct)
+    };
+    let required = |grade_rad| {
+        ctx(
+            traction::required_motor_torque_nm(
+                v,
+                g,
+                motor.rotor_inertia_kgm2,
+                v_clean,
+                grade_rad,
+                0.0,
+            ),
+            "required motor torque, eq. (1)-(2)",
+        )
+    };
+    let top = ctx(traction::top_speed_m_s(v, g, &cont), "top speed")?;
+    let range = ctx(
+        traction::usable_ratio_range(v, g.efficiency, &cont, &peak, req, None),
+        "usable gear-ratio range",
+    )?;
+    let sensitivity = ctx(
+        traction::sensitivity(
+            v,
+            g.ratio,
+            &cont,
+            &peak,
+            v_clean,
+            &SENSITIVITY_C_RR,
+            &SENSITIVITY_EFFICIENCY,
+        ),
+        "gradeability sensitivity",
+    )?
+    .into_iter()
+    .map(|c| SensitivityRow {
+        c_rr: c.c_rr,
+        gearbox_efficiency: c.efficiency,
+        gradeability_cont_pct: c.cont_grade_pct,
+        gradeability_peak_pct: c.peak_grade_pct,
+    })
+    .collect();
+    let (lo, hi) = if range.is_empty() {
+        (None, None)
+    } else {
+        (Some(range.lo), Some(range.hi))
+    };
+    Ok(TractionReference {
+        motor_id: motor.id.clone(),
+        gear_ratio: g.ratio,
+        gradeability_cont_pct: grade(&cont)?,
+        gradeability_peak_pct: grade(&peak)?,
+        top_speed_kmh: m_s_to_kmh(top.speed_m_s),
+        top_speed_limit: format!("{:?}", top.limit),
+        required_torque_nm_at_15pct: required(grade_pct_to_rad(15.0))?,
+        required_torque_nm_at_30pct: required(grade_pct_to_rad(30.0))?,
+        required_torque_nm_at_cont_grade: required(req.cont_grade_rad)?,
+        required_torque_nm_at_peak_grade: required(req.peak_grade_rad)?,
+        usable_ratio_min: lo,
+        usable_ratio_max: hi,
+        usable_ratio_binding: format!("{:?} .. {:?}", range.lo_binding, range.hi_binding),
+        sensitivity,
     })
 }

@@ -40,7 +40,11 @@ fn corpus(dir: &str, ext: &str, args: impl Fn(&Path) -> Vec<String>) -> usize {
         assert!(!all.contains("panicked"), "{}: {all}", path.display());
         let expect = std::fs::read_to_string(path.with_extension("expect")).unwrap();
         for needle in expect.lines().filter(|l| !l.trim().is_empty()) {
-            assert!(all.contains(needle), "{}: lacks {needle:?}:\n{all}", path.display());
+            assert!(
+                all.contains(needle),
+                "{}: lacks {needle:?}:\n{all}",
+                path.display()
+            );
         }
         n += 1;
     }

@@ -30,14 +30,23 @@ fn every_bad_value_is_reported_with_its_line() {
     let msg = err.to_string();
     let mass_line = text.lines().position(|l| l.starts_with("mass_kg")).unwrap() + 1;
     assert!(msg.contains(&format!("t.toml:{mass_line}:")), "{msg}");
-    assert!(msg.contains("vehicle.mass_kg") && msg.contains("-4500"), "{msg}");
-    assert!(msg.contains("fan.duty.open_fraction") && msg.contains("[0, 1]"), "{msg}");
+    assert!(
+        msg.contains("vehicle.mass_kg") && msg.contains("-4500"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("fan.duty.open_fraction") && msg.contains("[0, 1]"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn unknown_key_is_an_error() {
     let e = invalid("[sweep]\nroad_profile = 3\n");
-    assert!(e.to_string().contains("unknown field `road_profile`"), "{e}");
+    assert!(
+        e.to_string().contains("unknown field `road_profile`"),
+        "{e}"
+    );
 }
 
 /// Every broken study of `tests/data/bad_studies/` fails validation with each expected

@@ -30,9 +30,8 @@ pub enum CatalogCommand {
 }
 
 fn parse_role(s: &str) -> Result<Role, String> {
-    Role::parse(s).ok_or_else(|| {
-        format!("unknown role {s:?}: expected one of traction, fan, hydraulic")
-    })
+    Role::parse(s)
+        .ok_or_else(|| format!("unknown role {s:?}: expected one of traction, fan, hydraulic"))
 }
 
 fn load(path: &Path) -> Result<Catalog, Failure> {
@@ -47,7 +46,11 @@ pub fn run(cmd: CatalogCommand) -> Result<(), Failure> {
     match cmd {
         CatalogCommand::Check { file } => {
             let catalog = load(&file)?;
-            println!("{}: {} motors, all valid", file.display(), catalog.motors().len());
+            println!(
+                "{}: {} motors, all valid",
+                file.display(),
+                catalog.motors().len()
+            );
             for (role, n) in catalog.count_by_role() {
                 println!("  {:<10} {n}", role.as_str());
             }
@@ -56,10 +59,14 @@ pub fn run(cmd: CatalogCommand) -> Result<(), Failure> {
         CatalogCommand::List { role, file } => {
             let catalog = load(&file)?;
             println!(
-                "{:<24} {:<9} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}  {}",
-                "id", "cooling", "mass_kg", "cont_nm", "peak_nm", "base_rpm", "max_rpm", "cont_kw", "role"
+                "{:<24} {:<9} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8}  role",
+                "id", "cooling", "mass_kg", "cont_nm", "peak_nm", "base_rpm", "max_rpm", "cont_kw",
             );
-            for m in catalog.motors().iter().filter(|m| role.is_none_or(|r| m.has_role(r))) {
+            for m in catalog
+                .motors()
+                .iter()
+                .filter(|m| role.is_none_or(|r| m.has_role(r)))
+            {
                 let roles: Vec<&str> = m.roles.iter().map(|r| r.as_str()).collect();
                 println!(
                     "{:<24} {:<9} {:>7.1} {:>8.1} {:>8.1} {:>8.0} {:>8.0} {:>8.1}  {}",

@@ -1,4 +1,10 @@
 //! Outputs: result files written so that nothing already written is lost or half-overwritten.
+//!
+//! - [`summary`] writes `summary.json`;
+//! - [`designs_csv`] writes `designs.csv`.
+
+pub mod designs_csv;
+pub mod summary;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -66,6 +72,24 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), Out
     })?;
     text.push('\n');
     atomic_write(path, text.as_bytes())
+}
+
+/// Writes the files of a run into `dir`: `summary.json` and `designs.csv`, each atomically.
+/// Returns the paths written.
+pub fn write_run(
+    dir: &Path,
+    study: &crate::study::Study,
+    result: &crate::run::RunResult,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let summary_path = dir.join("summary.json");
+    write_json(&summary_path, &summary::Summary::new(study, result))?;
+    let designs_path = dir.join("designs.csv");
+    let bytes = designs_csv::to_bytes(&result.screening).map_err(|e| OutputError::Serialize {
+        path: designs_path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    atomic_write(&designs_path, &bytes)?;
+    Ok(vec![summary_path, designs_path])
 }
 
 #[cfg(test)]

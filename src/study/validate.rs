@@ -146,7 +146,11 @@ impl<'a> Checker<'a> {
     }
 }
 
-pub(super) fn study(file: raw::StudyFile, text: &str, base_dir: &Path) -> Result<Study, Vec<Problem>> {
+pub(super) fn study(
+    file: raw::StudyFile,
+    text: &str,
+    base_dir: &Path,
+) -> Result<Study, Vec<Problem>> {
     let mut c = Checker {
         text,
         problems: Vec::new(),
@@ -180,7 +184,11 @@ pub(super) fn study(file: raw::StudyFile, text: &str, base_dir: &Path) -> Result
         mass_kg: c.num("vehicle.mass_kg", &v.mass_kg, Range::Positive),
         c_rr: c.num("vehicle.c_rr", &v.c_rr, Range::Between(0.0, 0.3)),
         c_d: c.num("vehicle.c_d", &v.c_d, Range::Between(0.0, 3.0)),
-        frontal_area_m2: c.num("vehicle.frontal_area_m2", &v.frontal_area_m2, Range::NonNegative),
+        frontal_area_m2: c.num(
+            "vehicle.frontal_area_m2",
+            &v.frontal_area_m2,
+            Range::NonNegative,
+        ),
         air_density_kg_m3: c.num(
             "vehicle.air_density_kg_m3",
             &v.air_density_kg_m3,
@@ -208,15 +216,23 @@ pub(super) fn study(file: raw::StudyFile, text: &str, base_dir: &Path) -> Result
     };
     let ratio_min = c.opt("gearbox.ratio_min", &g.ratio_min, Range::Positive, ratio);
     let ratio_max = c.opt("gearbox.ratio_max", &g.ratio_max, Range::Positive, ratio);
-    if ratio_min > ratio {
-        if let Some(n) = &g.ratio_min {
-            c.relation("gearbox.ratio_min", n, format!("a ratio <= gearbox.ratio = {ratio}"));
-        }
+    if ratio_min > ratio
+        && let Some(n) = &g.ratio_min
+    {
+        c.relation(
+            "gearbox.ratio_min",
+            n,
+            format!("a ratio <= gearbox.ratio = {ratio}"),
+        );
     }
-    if ratio_max < ratio {
-        if let Some(n) = &g.ratio_max {
-            c.relation("gearbox.ratio_max", n, format!("a ratio >= gearbox.ratio = {ratio}"));
-        }
+    if ratio_max < ratio
+        && let Some(n) = &g.ratio_max
+    {
+        c.relation(
+            "gearbox.ratio_max",
+            n,
+            format!("a ratio >= gearbox.ratio = {ratio}"),
+        );
     }
 
     let r = &file.requirements;
@@ -253,7 +269,11 @@ pub(super) fn study(file: raw::StudyFile, text: &str, base_dir: &Path) -> Result
     };
     let traction = TractionStudy {
         motors: c.selection("traction.motors", &file.traction.motors),
-        reference_motor: file.traction.reference_motor.as_ref().map(|s| s.get_ref().clone()),
+        reference_motor: file
+            .traction
+            .reference_motor
+            .as_ref()
+            .map(|s| s.get_ref().clone()),
         ratio_range: (ratio_min, ratio_max),
         demand_accel_m_s2: c.num("requirements.accel_m_s2", &r.accel_m_s2, Range::NonNegative),
     };
@@ -294,7 +314,8 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
         k_open: f64::NAN,
         k_damped: f64::NAN,
     });
-    let set_point_rad_s = rpm_to_rad_s(c.num("fan.set_point_rpm", &f.set_point_rpm, Range::Positive));
+    let set_point_rad_s =
+        rpm_to_rad_s(c.num("fan.set_point_rpm", &f.set_point_rpm, Range::Positive));
     let required_speed_rad_s = match &f.required_speed_rpm {
         Some(n) => rpm_to_rad_s(c.num("fan.required_speed_rpm", n, Range::Positive)),
         None => set_point_rad_s,
@@ -327,14 +348,14 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
         .accel_fraction
         .as_ref()
         .map(|n| c.num("fan.duty.accel_fraction", n, Range::Fraction));
-    if let (Some(a), Some(n)) = (accel_fraction, &d.accel_fraction) {
-        if a + open_fraction > 1.0 {
-            c.relation(
-                "fan.duty.accel_fraction",
-                n,
-                format!("accel_fraction + open_fraction ({open_fraction}) <= 1"),
-            );
-        }
+    if let (Some(a), Some(n)) = (accel_fraction, &d.accel_fraction)
+        && a + open_fraction > 1.0
+    {
+        c.relation(
+            "fan.duty.accel_fraction",
+            n,
+            format!("accel_fraction + open_fraction ({open_fraction}) <= 1"),
+        );
     }
     let duty = FanDuty {
         period_s: c.num("fan.duty.period_s", &d.period_s, Range::Positive),
@@ -347,7 +368,11 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
         accel_fraction,
     };
     let rating = f.rating.as_ref().map(|r| FanRating {
-        cont_torque_nm: c.num("fan.rating.cont_torque_nm", &r.cont_torque_nm, Range::Positive),
+        cont_torque_nm: c.num(
+            "fan.rating.cont_torque_nm",
+            &r.cont_torque_nm,
+            Range::Positive,
+        ),
         corner_speed_rad_s: rpm_to_rad_s(c.num(
             "fan.rating.corner_speed_rpm",
             &r.corner_speed_rpm,
@@ -368,7 +393,11 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
 }
 
 fn geometry(c: &mut Checker<'_>, g: &raw::GeometryFile) -> FanGeometry {
-    let outer_radius_m = c.num("fan.geometry.outer_radius_m", &g.outer_radius_m, Range::Positive);
+    let outer_radius_m = c.num(
+        "fan.geometry.outer_radius_m",
+        &g.outer_radius_m,
+        Range::Positive,
+    );
     let rings = g
         .rings
         .iter()
@@ -440,14 +469,17 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
                         .enumerate()
                         .map(|(j, p)| {
                             let pk = format!("{key}.pulses[{j}]");
-                            let start_s = c.num(&format!("{pk}.start_s"), &p.start_s, Range::NonNegative);
+                            let start_s =
+                                c.num(&format!("{pk}.start_s"), &p.start_s, Range::NonNegative);
                             let duration_s =
                                 c.num(&format!("{pk}.duration_s"), &p.duration_s, Range::Positive);
                             if start_s + duration_s > period_s {
                                 c.relation(
                                     &format!("{pk}.duration_s"),
                                     &p.duration_s,
-                                    format!("start_s + duration_s <= hydraulic.period_s = {period_s}"),
+                                    format!(
+                                        "start_s + duration_s <= hydraulic.period_s = {period_s}"
+                                    ),
                                 );
                             }
                             Pulse {
@@ -484,13 +516,21 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
         consumers,
     };
     // Overlapping pulses of one consumer and similar cross-checks live with the physics.
-    if c.problems.is_empty() {
-        if let Err(e) = scenario.validate() {
-            c.relation("hydraulic.period_s", &h.period_s, format!("a consistent consumer set: {e}"));
-        }
+    if c.problems.is_empty()
+        && let Err(e) = scenario.validate()
+    {
+        c.relation(
+            "hydraulic.period_s",
+            &h.period_s,
+            format!("a consistent consumer set: {e}"),
+        );
     }
     HydraulicStudy {
-        pump_speed_rad_s: rpm_to_rad_s(c.num("hydraulic.pump_speed_rpm", &h.pump_speed_rpm, Range::Positive)),
+        pump_speed_rad_s: rpm_to_rad_s(c.num(
+            "hydraulic.pump_speed_rpm",
+            &h.pump_speed_rpm,
+            Range::Positive,
+        )),
         scenario,
         motors: c.selection("hydraulic.motors", &h.motors),
     }
@@ -502,7 +542,12 @@ fn list(c: &mut Checker<'_>, key: &str, l: &Spanned<Vec<f64>>, range: Range) -> 
     }
     for &v in l.get_ref() {
         if !range.accepts(v) {
-            c.push(l.span(), key, format!("{v}"), format!("every entry {}", range.describe()));
+            c.push(
+                l.span(),
+                key,
+                format!("{v}"),
+                format!("every entry {}", range.describe()),
+            );
         }
     }
     l.get_ref().clone()
@@ -512,7 +557,12 @@ fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettin
     let road_profiles = match &s.road_profiles {
         Some(n) if (1..=100_000).contains(n.get_ref()) => *n.get_ref() as u32,
         Some(n) => {
-            c.push(n.span(), "sweep.road_profiles", n.get_ref().to_string(), "an integer in [1, 100000]".into());
+            c.push(
+                n.span(),
+                "sweep.road_profiles",
+                n.get_ref().to_string(),
+                "an integer in [1, 100000]".into(),
+            );
             1
         }
         None => 1,
@@ -520,13 +570,23 @@ fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettin
     let seed = match &s.seed {
         Some(n) if *n.get_ref() >= 0 => *n.get_ref() as u64,
         Some(n) => {
-            c.push(n.span(), "sweep.seed", n.get_ref().to_string(), "an integer >= 0".into());
+            c.push(
+                n.span(),
+                "sweep.seed",
+                n.get_ref().to_string(),
+                "an integer >= 0".into(),
+            );
             0
         }
         None => 0,
     };
     SweepSettings {
-        gear_ratio_step: c.opt("sweep.gear_ratio_step", &s.gear_ratio_step, Range::Positive, 0.5),
+        gear_ratio_step: c.opt(
+            "sweep.gear_ratio_step",
+            &s.gear_ratio_step,
+            Range::Positive,
+            0.5,
+        ),
         fan_set_points_rad_s: match &s.fan_set_points_rpm {
             Some(l) => list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
                 .into_iter()
