@@ -14,6 +14,7 @@
 use serde::Serialize;
 
 use crate::catalog::{Catalog, Motor, Role};
+use crate::envelope::Envelope;
 use crate::fan;
 use crate::hydraulic;
 use crate::reference::{SizingError, ctx, fan_inertia_kgm2, motor_for};
@@ -167,6 +168,32 @@ pub fn ratio_grid(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     (0..=n).map(|k| lo + k as f64 * step).collect()
 }
 
+/// Steady gradeability (eq. 3) at the cleaning speed with envelope `env` at gear `g`, percent.
+/// `+∞` when the force exceeds what any grade asks (m·g·√(1 + c_rr²): then tyre adhesion,
+/// which is not modelled, limits first); `−∞` when the motor cannot turn fast enough to drive
+/// at the cleaning speed with this ratio.
+fn grade_available_pct(study: &Study, g: &Gearbox, env: &Envelope) -> Result<f64, SizingError> {
+    let (v, speed_m_s) = (&study.vehicle, study.requirements.cleaning_speed_m_s);
+    let motor_speed_rad_s = speed_m_s * g.ratio / v.wheel_radius_m;
+    if motor_speed_rad_s > env.max_speed_rad_s {
+        return Ok(f64::NEG_INFINITY);
+    }
+    let context = "traction gradeability, eq. (3)";
+    let force_n = ctx(
+        traction::traction_force_n(env.torque_at(motor_speed_rad_s), g, v.wheel_radius_m),
+        context,
+    )?;
+    let net_n = force_n - ctx(traction::aero_drag_n(v, speed_m_s), context)?;
+    if net_n > v.weight_n() * (1.0 + v.c_rr * v.c_rr).sqrt() {
+        return Ok(f64::INFINITY);
+    }
+    ctx(
+        traction::gradeability_closed_form_rad(v, force_n, speed_m_s),
+        context,
+    )
+    .map(rad_to_grade_pct)
+}
+
 fn traction_design(study: &Study, m: &Motor, ratio: f64) -> Result<Screened, SizingError> {
     let (v, req) = (&study.vehicle, &study.requirements);
     let g = Gearbox {
@@ -174,13 +201,7 @@ fn traction_design(study: &Study, m: &Motor, ratio: f64) -> Result<Screened, Siz
         efficiency: study.gearbox.efficiency,
     };
     let (cont, peak) = (m.continuous_envelope(), m.peak_envelope());
-    let grade = |env| {
-        ctx(
-            traction::gradeability_envelope_rad(v, &g, env, req.cleaning_speed_m_s),
-            "traction gradeability, eq. (3)",
-        )
-        .map(rad_to_grade_pct)
-    };
+    let grade = |env| grade_available_pct(study, &g, env);
     let top = ctx(traction::top_speed_m_s(v, &g, &cont), "traction top speed")?;
     Ok(Screened {
         drive: Drive::Traction,

@@ -49,9 +49,12 @@ fn unknown_key_is_an_error() {
     );
 }
 
+/// Studies that are valid on their own and fail only against the catalog; `tests/cli.rs`
+/// checks them through the binary.
+const FAIL_AGAINST_CATALOG: [&str; 3] = ["missing_catalog", "unknown_motor", "wrong_role_motor"];
+
 /// Every broken study of `tests/data/bad_studies/` fails validation with each expected
-/// substring of its `.expect` file (the catalog is not read at this stage, so
-/// `missing_catalog` is only checked through the binary in `tests/cli.rs`).
+/// substring of its `.expect` file (except [`FAIL_AGAINST_CATALOG`], which must validate).
 #[test]
 fn broken_study_corpus_is_rejected_with_located_messages() {
     let dir = Path::new("tests/data/bad_studies");
@@ -59,7 +62,12 @@ fn broken_study_corpus_is_rejected_with_located_messages() {
     let mut failures = Vec::new();
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") || path.ends_with("missing_catalog.toml") {
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+        if FAIL_AGAINST_CATALOG.contains(&stem.as_str()) {
+            assert!(Study::load(&path).is_ok(), "{stem} must be a valid study");
             continue;
         }
         let expect = std::fs::read_to_string(path.with_extension("expect")).unwrap();

@@ -67,15 +67,19 @@ fn print_summary(s: &Summary) {
     let f = &s.fan;
     println!(
         "fan       k1 = {:.4e}, k2 = {:.4e} N m s2/rad2; RMS {:.2} N m at {:.0} rpm; run-up {:.2} s; \
-         J = {:.4} kg m2; n_max {} rpm ({} rpm with field weakening)",
+         J = {:.4} kg m2{}",
         f.k1_nms2_per_rad2,
         f.k2_nms2_per_rad2,
         f.rms_torque_nm,
         f.set_point_rpm,
         f.accel_time_s,
         f.inertia_kgm2,
-        opt(f.n_max_rpm, 1),
-        opt(f.n_max_field_weakening_rpm, 1),
+        match (f.n_max_rpm, f.n_max_field_weakening_rpm) {
+            (Some(n), Some(fw)) => format!(
+                "; n_max {n:.1} rpm ({fw:.1} rpm with field weakening) for the [fan.rating] motor"
+            ),
+            _ => String::new(),
+        },
     );
     let h = &s.hydraulic;
     println!(

@@ -24,7 +24,7 @@ pub struct Problem {
     pub column: usize,
     /// Dotted key, e.g. `fan.duty.open_fraction`.
     pub key: String,
-    /// The bad value as written.
+    /// The bad value as written (empty for a problem of a whole table).
     pub value: String,
     /// What is accepted.
     pub accepted: String,
@@ -32,11 +32,19 @@ pub struct Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}: key `{}`: value {} is out of range: expected {}",
-            self.line, self.column, self.key, self.value, self.accepted
-        )
+        if self.value.is_empty() {
+            write!(
+                f,
+                "{}:{}: key `{}`: {}",
+                self.line, self.column, self.key, self.accepted
+            )
+        } else {
+            write!(
+                f,
+                "{}:{}: key `{}`: value {} is out of range: expected {}",
+                self.line, self.column, self.key, self.value, self.accepted
+            )
+        }
     }
 }
 
@@ -519,10 +527,11 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
     if c.problems.is_empty()
         && let Err(e) = scenario.validate()
     {
-        c.relation(
-            "hydraulic.period_s",
-            &h.period_s,
-            format!("a consistent consumer set: {e}"),
+        c.push(
+            h.period_s.span(),
+            "hydraulic.consumers",
+            String::new(),
+            format!("inconsistent consumer set: {e}"),
         );
     }
     HydraulicStudy {
