@@ -29,6 +29,7 @@ pub mod fan;
 pub mod hydraulic;
 pub mod optim;
 mod physics_error;
+pub mod sim;
 pub mod study;
 pub mod traction;
 pub mod units;

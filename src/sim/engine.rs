@@ -1,0 +1,275 @@
+//! The generic run loop: a [`System`] driven by a [`LoadCycle`], advanced by an
+//! [`Integrator`] with steps shortened to land exactly on every breakpoint.
+//!
+//! *Model.* dx/dt = f(t, x, u(t)), where u(t) is piecewise smooth (constant or linear)
+//! between breakpoints. A step never straddles a breakpoint, so the result does not depend on
+//! where the nominal step grid falls relative to the switching instants.
+//!
+//! *Units.* Times in s; the state and input units are the system's.
+
+use super::SimError;
+use super::integrator::Integrator;
+
+/// What drives a run: values at time t, piecewise constant or linear between breakpoints.
+///
+/// At a breakpoint t_b the value may jump; `from_left = true` asks for the limit from below
+/// (the piece that ends at t_b), `false` for the limit from above (the piece that starts there).
+/// Implementations keep a cursor, so evaluation is O(1) for monotone queries and never allocates.
+pub trait LoadCycle {
+    /// The value(s) the cycle provides (e.g. a fan's ventilation factor and speed reference,
+    /// or a road's grade and speed reference).
+    type Value: Copy;
+
+    /// The value at `t_s` (see the trait doc for `from_left`).
+    fn value_at(&mut self, t_s: f64, from_left: bool) -> Self::Value;
+
+    /// The first breakpoint strictly after `t_s`, or `None` if there is none.
+    fn next_breakpoint_after(&mut self, t_s: f64) -> Option<f64>;
+}
+
+/// A continuous-time system with a fixed-size state.
+pub trait System<const N: usize> {
+    /// The input the system takes from its load cycle.
+    type Input: Copy;
+
+    /// dx/dt at time `t_s`, state `x`, input `input`.
+    fn derivative(&self, t_s: f64, x: &[f64; N], input: &Self::Input) -> [f64; N];
+}
+
+/// A cursor over sorted breakpoints b₀ ≤ b₁ ≤ … ≤ b_{m−1}, which split the time axis into
+/// pieces 0..=m: piece j is [b_{j−1}, b_j) (b_{−1} = −∞, b_m = +∞).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PieceCursor {
+    breakpoints_s: Vec<f64>,
+    piece: usize,
+}
+
+impl PieceCursor {
+    /// A cursor over `breakpoints_s`, which must be sorted ascending (checked by the callers
+    /// that build them).
+    pub fn new(breakpoints_s: Vec<f64>) -> Self {
+        PieceCursor {
+            breakpoints_s,
+            piece: 0,
+        }
+    }
+
+    /// The breakpoints.
+    pub fn breakpoints_s(&self) -> &[f64] {
+        &self.breakpoints_s
+    }
+
+    /// Index of the piece containing `t_s`: with `from_left`, the j with b_{j−1} < t ≤ b_j;
+    /// otherwise the j with b_{j−1} ≤ t < b_j. Zero-length pieces are never returned.
+    /// A NaN time gives piece 0.
+    #[inline]
+    pub fn locate(&mut self, t_s: f64, from_left: bool) -> usize {
+        let b = &self.breakpoints_s;
+        let m = b.len();
+        // "t lies after breakpoint i" in the chosen sense.
+        let after = |i: usize| if from_left { t_s > b[i] } else { t_s >= b[i] };
+        let mut j = self.piece.min(m);
+        while j > 0 && !after(j - 1) {
+            j -= 1;
+        }
+        while j < m && after(j) {
+            j += 1;
+        }
+        self.piece = j;
+        j
+    }
+
+    /// The first breakpoint strictly after `t_s`.
+    #[inline]
+    pub fn next_after(&mut self, t_s: f64) -> Option<f64> {
+        let j = self.locate(t_s, false);
+        // b_{j-1} <= t < b_j: b_j (and any equal ones) is the next one.
+        self.breakpoints_s.get(j).copied()
+    }
+}
+
+/// One accepted step as seen by an observer: start, midpoint and end, each with the input
+/// the step used there (the end input is the limit from the left).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepSample<const N: usize, U> {
+    /// Step start, s.
+    pub t0_s: f64,
+    /// State at the start.
+    pub x0: [f64; N],
+    /// Input at the start (limit from the right).
+    pub u0: U,
+    /// Step midpoint, s.
+    pub tm_s: f64,
+    /// State at the midpoint (integrator's continuous extension).
+    pub xm: [f64; N],
+    /// Input at the midpoint.
+    pub um: U,
+    /// Step end, s.
+    pub t1_s: f64,
+    /// State at the end.
+    pub x1: [f64; N],
+    /// Input at the end (limit from the left).
+    pub u1: U,
+}
+
+/// What [`integrate`] returns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegrationStats<const N: usize> {
+    /// State at the end time.
+    pub x_end: [f64; N],
+    /// Number of accepted steps.
+    pub steps: u64,
+}
+
+/// Upper bound on the number of steps of one run (guards against a step far too small).
+pub const MAX_STEPS: f64 = 1e9;
+
+/// The time span and step of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSpan<'a> {
+    /// Start time, s.
+    pub t_start_s: f64,
+    /// End time, s (> start).
+    pub t_end_s: f64,
+    /// Nominal step h, s (> 0).
+    pub step_s: f64,
+    /// Extra step boundaries, s, sorted ascending (e.g. the start of an averaging window).
+    pub stops_s: &'a [f64],
+}
+
+/// Integrate `system` over `span` (from `t_start_s` to `t_end_s` with nominal step
+/// `step_s`), starting at `x0`, driven by `load`.
+///
+/// Every breakpoint of `load` and every time in `stops_s` (sorted ascending; e.g. the start
+/// of an averaging window) becomes a step boundary: the step before it is shortened to land
+/// exactly on it (a remainder shorter than 10⁻⁶·h is merged into the previous step). After a
+/// breakpoint the nominal grid restarts from it. `on_step` is called once per accepted step.
+///
+/// # Errors
+/// [`SimError::Invalid`] for a non-finite or reversed time span or a non-positive step, or a
+/// step count above [`MAX_STEPS`]; [`SimError::Diverged`] if the state becomes non-finite.
+pub fn integrate<const N: usize, S, L, I, F>(
+    system: &S,
+    load: &mut L,
+    integrator: &I,
+    x0: [f64; N],
+    span: &RunSpan<'_>,
+    mut on_step: F,
+) -> Result<IntegrationStats<N>, SimError>
+where
+    S: System<N>,
+    L: LoadCycle<Value = S::Input>,
+    I: Integrator,
+    F: FnMut(&StepSample<N, S::Input>),
+{
+    let RunSpan {
+        t_start_s,
+        t_end_s,
+        step_s,
+        stops_s,
+    } = *span;
+    if !t_start_s.is_finite() {
+        return Err(SimError::invalid(
+            "start time_s",
+            t_start_s,
+            "a finite number",
+        ));
+    }
+    if !(t_end_s.is_finite() && t_end_s > t_start_s) {
+        return Err(SimError::invalid(
+            "end time_s",
+            t_end_s,
+            "a finite number > the start time",
+        ));
+    }
+    super::check_positive("step_s", step_s)?;
+    if (t_end_s - t_start_s) / step_s > MAX_STEPS {
+        return Err(SimError::invalid(
+            "step_s",
+            step_s,
+            "a step giving at most 1e9 steps over the run",
+        ));
+    }
+    if x0.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::invalid(
+            "initial state",
+            f64::NAN,
+            "finite values",
+        ));
+    }
+    let merge = 1e-6 * step_s;
+    let mut t = t_start_s;
+    let mut x = x0;
+    let mut steps = 0u64;
+    let mut stop_idx = 0usize;
+    while t < t_end_s {
+        // Next hard boundary: end, next stop, next load breakpoint.
+        while stop_idx < stops_s.len() && stops_s[stop_idx] <= t {
+            stop_idx += 1;
+        }
+        let mut boundary = t_end_s;
+        if let Some(&s) = stops_s.get(stop_idx) {
+            boundary = boundary.min(s);
+        }
+        if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t) {
+            boundary = boundary.min(b);
+        }
+        let t1 = if boundary - (t + step_s) <= merge {
+            boundary
+        } else {
+            t + step_s
+        };
+        let h = t1 - t;
+        let t0 = t;
+        let u0 = load.value_at(t0, false);
+        let mut f = |ts: f64, xs: &[f64; N]| {
+            // Clamp into the step so rounding in t0 + h never leaks into the next piece.
+            let tc = ts.clamp(t0, t1);
+            let u = if tc > t0 { load.value_at(tc, true) } else { u0 };
+            system.derivative(tc, xs, &u)
+        };
+        let r = integrator.step(&mut f, t0, &x, h);
+        if r.x_end.iter().any(|v| !v.is_finite()) {
+            return Err(SimError::Diverged { time_s: t1, step_s });
+        }
+        let tm = 0.5 * (t0 + t1);
+        let um = load.value_at(tm, true);
+        let u1 = load.value_at(t1, true);
+        on_step(&StepSample {
+            t0_s: t0,
+            x0: x,
+            u0,
+            tm_s: tm,
+            xm: r.x_mid,
+            um,
+            t1_s: t1,
+            x1: r.x_end,
+            u1,
+        });
+        x = r.x_end;
+        t = t1;
+        steps += 1;
+    }
+    Ok(IntegrationStats { x_end: x, steps })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cursor_left_and_right_limits() {
+        let mut c = PieceCursor::new(vec![1.0, 2.0, 2.0, 3.0]);
+        assert_eq!(c.locate(0.5, false), 0);
+        assert_eq!(c.locate(1.0, false), 1);
+        assert_eq!(c.locate(1.0, true), 0);
+        // Zero-length piece 2 = [2, 2) is skipped both ways.
+        assert_eq!(c.locate(2.0, true), 1);
+        assert_eq!(c.locate(2.0, false), 3);
+        assert_eq!(c.locate(9.0, false), 4);
+        assert_eq!(c.locate(0.0, true), 0);
+        assert_eq!(c.next_after(2.0), Some(3.0));
+        assert_eq!(c.next_after(1.5), Some(2.0));
+        assert_eq!(c.next_after(3.0), None);
+    }
+}

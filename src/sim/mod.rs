@@ -1,0 +1,163 @@
+//! Time-domain simulation engine: fixed-step integration over a small fixed-size state,
+//! piecewise load cycles whose switching instants are step boundaries, PI speed control with
+//! anti-windup, a first-order current-loop lag, constant-memory accumulators, random and
+//! user road-grade profiles, and the closed-loop centrifugal fan drive.
+//!
+//! Layout:
+//!
+//! - [`integrator`]: the [`Integrator`] trait, classical [`Rk4`] (the default) and explicit
+//!   [`Euler`] (a low-order reference for tests);
+//! - [`engine`]: the [`System`] and [`LoadCycle`] traits and the driver [`integrate`], which
+//!   shortens steps so that every breakpoint of the load cycle is a step boundary;
+//! - [`control`]: [`PiController`] (back-calculation anti-windup, switchable), [`FirstOrderLag`],
+//!   the symmetric-optimum tuning rule [`PiGains::symmetric_optimum`];
+//! - [`accumulators`]: peak / RMS torque, time above the continuous torque, speed error,
+//!   shaft energy and time at the limit, integrated with Simpson's rule per step;
+//! - [`road_profile`]: the paper's Table 2 random grade profile and CSV user profiles;
+//! - [`fan_loop`]: the closed-loop fan drive, eq. (7) with k switching per the damper duty.
+//!
+//! A traction loop plugs in the same way: state `[v, T, z]`, `LoadCycle` = a
+//! [`RoadProfile`], the same [`PiController`], [`FirstOrderLag`] and [`Accumulators`].
+//!
+//! *Default step-size rule.* `h = τ_min / 5` ([`default_step_s`]), where τ_min is the fastest
+//! time constant of the closed loop (for the fan: the current-loop lag τ, the inverse
+//! speed-loop crossover J/K_p and the anti-windup tracking time; see
+//! [`FanLoopParams::fastest_time_constant_s`]). Every run accepts an explicit step instead.
+
+pub mod accumulators;
+pub mod control;
+pub mod engine;
+pub mod fan_loop;
+pub mod integrator;
+pub mod road_profile;
+
+pub use accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
+pub use control::{FirstOrderLag, PiController, PiGains};
+pub use engine::{
+    IntegrationStats, LoadCycle, PieceCursor, RunSpan, StepSample, System, integrate,
+};
+pub use fan_loop::{
+    DamperSchedule, FanInput, FanLoopParams, FanRun, FanRunOptions, FanTraceRow, TorqueLimit,
+    run_fan, run_fan_with, write_trace_csv,
+};
+pub use integrator::{Euler, Integrator, Rk4, StepResult};
+pub use road_profile::{GradeBand, RandomRoadSettings, RoadPoint, RoadProfile, Slot, table2_bands};
+
+/// Ratio between the fastest time constant and the default step: `h = τ_min / 5`.
+pub const STEPS_PER_FASTEST_TIME_CONSTANT: f64 = 5.0;
+
+/// The default fixed step for a loop whose fastest time constant is `fastest_time_constant_s`:
+/// `h = τ_min / 5`, s.
+///
+/// *Why 5.* Classical RK4 is stable for h·|λ| < 2.78 and its local error on a mode e^(−t/τ)
+/// at h = τ/5 is about (h/τ)⁵/120 ≈ 3·10⁻⁶ per step; the accuracy test in `tests/sim_fan.rs`
+/// checks that this keeps peak torque, RMS torque and energy within 0.1 % of a 1 ms run.
+pub fn default_step_s(fastest_time_constant_s: f64) -> f64 {
+    fastest_time_constant_s / STEPS_PER_FASTEST_TIME_CONSTANT
+}
+
+/// One rejected row of a CSV profile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvRowError {
+    /// 1-based physical line in the file (csv `Position::line()`).
+    pub line: u64,
+    /// Column name (header), or `"(record)"` when the whole row is malformed.
+    pub column: String,
+    /// The offending text as found in the file.
+    pub value: String,
+    /// What is accepted in that column.
+    pub accepted: &'static str,
+}
+
+impl std::fmt::Display for CsvRowError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "line {}: column `{}` = {:?}: expected {}",
+            self.line, self.column, self.value, self.accepted
+        )
+    }
+}
+
+fn join_rows(rows: &[CsvRowError]) -> String {
+    rows.iter()
+        .map(|r| r.to_string())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Errors of the simulation layer.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// A parameter is outside the range the model accepts.
+    #[error("{quantity} = {value} is out of range: expected {accepted}")]
+    Invalid {
+        /// Which parameter (with its unit).
+        quantity: String,
+        /// The bad value.
+        value: f64,
+        /// What is accepted.
+        accepted: &'static str,
+    },
+    /// The requested operating point cannot be reached (e.g. the torque limit cannot overcome
+    /// the fan load at the set-point).
+    #[error("{0}")]
+    Unreachable(String),
+    /// The state became non-finite (NaN or ±∞) during integration.
+    #[error("the state became non-finite at t = {time_s} s (step {step_s} s too large?)")]
+    Diverged {
+        /// Time of the first non-finite state, s.
+        time_s: f64,
+        /// Step in use, s.
+        step_s: f64,
+    },
+    /// A CSV profile could not be opened or read at all.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// File name.
+        file: String,
+        /// The underlying error.
+        #[source]
+        source: csv::Error,
+    },
+    /// A CSV profile has bad rows; all of them are listed.
+    #[error("{file}: {} bad row(s): {}", rows.len(), join_rows(rows))]
+    BadRows {
+        /// File name.
+        file: String,
+        /// Every rejected row.
+        rows: Vec<CsvRowError>,
+    },
+    /// Writing a trace failed.
+    #[error("cannot write trace: {0}")]
+    Write(#[source] csv::Error),
+}
+
+impl SimError {
+    /// Shorthand for [`SimError::Invalid`].
+    pub fn invalid(quantity: impl Into<String>, value: f64, accepted: &'static str) -> Self {
+        SimError::Invalid {
+            quantity: quantity.into(),
+            value,
+            accepted,
+        }
+    }
+}
+
+/// `Ok(())` if `value` is finite and > 0, else [`SimError::Invalid`].
+pub(crate) fn check_positive(quantity: &str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::invalid(quantity, value, "a finite number > 0"))
+    }
+}
+
+/// `Ok(())` if `value` is finite and ≥ 0, else [`SimError::Invalid`].
+pub(crate) fn check_non_negative(quantity: &str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::invalid(quantity, value, "a finite number >= 0"))
+    }
+}
