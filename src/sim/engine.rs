@@ -135,6 +135,33 @@ pub struct RunSpan<'a> {
     pub step_s: f64,
     /// Extra step boundaries, s, sorted ascending (e.g. the start of an averaging window).
     pub stops_s: &'a [f64],
+    /// Adapt the step to this tolerance (only with an integrator whose
+    /// [`Integrator::ADAPTIVE`] is true; ignored otherwise). `step_s` is then the first
+    /// step tried.
+    pub adaptive: Option<Tolerance>,
+}
+
+/// Error tolerance of an adaptive run: a step is accepted when
+/// max_i |errᵢ| / (abs + rel·max(|x₀ᵢ|, |x₁ᵢ|)) ≤ 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// Relative tolerance (> 0).
+    pub rel: f64,
+    /// Absolute tolerance, in the state's units (> 0).
+    pub abs: f64,
+    /// Largest step, s (> 0); bounds the spacing of the accumulator samples.
+    pub max_step_s: f64,
+}
+
+impl Default for Tolerance {
+    /// rel = 1e-7, abs = 1e-7, max step 1 s.
+    fn default() -> Self {
+        Tolerance {
+            rel: 1e-7,
+            abs: 1e-7,
+            max_step_s: 1.0,
+        }
+    }
 }
 
 /// Integrate `system` over `span` (from `t_start_s` to `t_end_s` with nominal step
@@ -167,7 +194,14 @@ where
         t_end_s,
         step_s,
         stops_s,
+        adaptive,
     } = *span;
+    let adaptive = if I::ADAPTIVE { adaptive } else { None };
+    if let Some(tol) = adaptive {
+        super::check_positive("tolerance rel", tol.rel)?;
+        super::check_positive("tolerance abs", tol.abs)?;
+        super::check_positive("tolerance max_step_s", tol.max_step_s)?;
+    }
     if !t_start_s.is_finite() {
         return Err(SimError::invalid(
             "start time_s",
@@ -197,7 +231,10 @@ where
             "finite values",
         ));
     }
-    let merge = 1e-6 * step_s;
+    let mut h_nom = match adaptive {
+        Some(tol) => step_s.min(tol.max_step_s),
+        None => step_s,
+    };
     let mut t = t_start_s;
     let mut x = x0;
     let mut steps = 0u64;
@@ -214,23 +251,54 @@ where
         if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t) {
             boundary = boundary.min(b);
         }
-        let t1 = if boundary - (t + step_s) <= merge {
-            boundary
-        } else {
-            t + step_s
-        };
-        let h = t1 - t;
         let t0 = t;
         let u0 = load.value_at(t0, false);
-        let mut f = |ts: f64, xs: &[f64; N]| {
-            // Clamp into the step so rounding in t0 + h never leaks into the next piece.
-            let tc = ts.clamp(t0, t1);
-            let u = if tc > t0 { load.value_at(tc, true) } else { u0 };
-            system.derivative(tc, xs, &u)
+        let (t1, r) = loop {
+            let t1 = if boundary - (t0 + h_nom) <= 1e-6 * h_nom {
+                boundary
+            } else {
+                t0 + h_nom
+            };
+            let h = t1 - t0;
+            let mut f = |ts: f64, xs: &[f64; N]| {
+                // Clamp into the step so rounding in t0 + h never leaks into the next piece.
+                let tc = ts.clamp(t0, t1);
+                let u = if tc > t0 { load.value_at(tc, true) } else { u0 };
+                system.derivative(tc, xs, &u)
+            };
+            let r = integrator.step(&mut f, t0, &x, h);
+            let Some(tol) = adaptive else {
+                break (t1, r);
+            };
+            let mut err = 0.0f64;
+            for ((x0i, x1i), ei) in x.iter().zip(&r.x_end).zip(&r.x_err) {
+                let scale = tol.abs + tol.rel * x0i.abs().max(x1i.abs());
+                err = err.max(ei.abs() / scale);
+            }
+            // Standard controller: h·0.9·err^(−1/5), growth within [0.2, 5].
+            let factor = if err > 0.0 {
+                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            } else {
+                5.0
+            };
+            if err <= 1.0 {
+                // A step shortened to land on a boundary does not shrink the next one.
+                h_nom = (h_nom.max(h) * factor).min(tol.max_step_s);
+                break (t1, r);
+            }
+            h_nom = h * factor;
+            if h_nom.is_nan() || h_nom <= 1e-12 * (1.0 + t0.abs()) {
+                return Err(SimError::Diverged {
+                    time_s: t0,
+                    step_s: h_nom,
+                });
+            }
         };
-        let r = integrator.step(&mut f, t0, &x, h);
         if r.x_end.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::Diverged { time_s: t1, step_s });
+            return Err(SimError::Diverged {
+                time_s: t1,
+                step_s: t1 - t0,
+            });
         }
         let tm = 0.5 * (t0 + t1);
         let um = load.value_at(tm, true);
@@ -249,6 +317,13 @@ where
         x = r.x_end;
         t = t1;
         steps += 1;
+        if steps as f64 > MAX_STEPS {
+            return Err(SimError::invalid(
+                "number of steps",
+                steps as f64,
+                "at most 1e9 steps per run",
+            ));
+        }
     }
     Ok(IntegrationStats { x_end: x, steps })
 }

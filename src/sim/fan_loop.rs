@@ -23,7 +23,7 @@ use serde::Serialize;
 
 use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
 use super::control::{FirstOrderLag, PiController, PiGains};
-use super::engine::{LoadCycle, PieceCursor, RunSpan, System, integrate};
+use super::engine::{LoadCycle, PieceCursor, RunSpan, System, Tolerance, integrate};
 use super::integrator::{Integrator, Rk4};
 use super::{SimError, check_positive, default_step_s};
 use crate::envelope::Envelope;
@@ -291,13 +291,15 @@ impl LoadCycle for DamperSchedule {
 
 /// The fan plant with its controller, as a [`System`] over [ω, T, z].
 struct FanSystem {
-    inertia_kgm2: f64,
-    lag: FirstOrderLag,
+    inv_inertia: f64,
+    inv_tau: f64,
+    inv_tracking: f64,
     controller: PiController,
     limit: TorqueLimit,
 }
 
 /// Everything observable at one instant.
+#[derive(Clone, Copy)]
 struct FanOutputs {
     sample: OutputSample,
     torque_cmd_nm: f64,
@@ -333,9 +335,15 @@ impl System<3> for FanSystem {
         let out = self.controller.output(e, z, self.limit.at(w));
         [
             // Eq. (7) of the paper with eq. (4): J dω/dt = T − k ω|ω|.
-            (torque - u.k_nm_s2 * w * w.abs()) / self.inertia_kgm2,
-            self.lag.rate(out.command, torque),
-            self.controller.integral_rate(e, &out),
+            (torque - u.k_nm_s2 * w * w.abs()) * self.inv_inertia,
+            // The lag and PI rates of `FirstOrderLag::rate` and `PiController::integral_rate`,
+            // with the divisions hoisted out of the step loop.
+            (out.command - torque) * self.inv_tau,
+            if self.controller.anti_windup {
+                self.controller.gains.ki * e + (out.command - out.unclamped) * self.inv_tracking
+            } else {
+                self.controller.gains.ki * e
+            },
         ]
     }
 }
@@ -354,6 +362,9 @@ pub struct FanRunOptions {
     pub settle_s: Option<f64>,
     /// Continuous torque of the motor for "time above continuous", N·m (`None`: ∞).
     pub cont_torque_nm: Option<f64>,
+    /// Adaptive steps to this tolerance (with [`DormandPrince45`](super::DormandPrince45)
+    /// in [`run_fan_with`]; ignored by fixed-step integrators). `None`: fixed steps.
+    pub adaptive: Option<Tolerance>,
 }
 
 /// One trace row (the CSV columns, units in the names).
@@ -447,8 +458,9 @@ pub fn run_fan_with<I: Integrator>(
         cont_torque_nm: options.cont_torque_nm.unwrap_or(f64::INFINITY),
     };
     let system = FanSystem {
-        inertia_kgm2: params.inertia_kgm2,
-        lag: params.lag,
+        inv_inertia: 1.0 / params.inertia_kgm2,
+        inv_tau: 1.0 / params.lag.tau_s,
+        inv_tracking: 1.0 / params.controller.gains.tracking_time_s,
         controller: params.controller,
         limit: params.torque_limit,
     };
@@ -470,15 +482,22 @@ pub fn run_fan_with<I: Integrator>(
         t_end_s: end_s,
         step_s,
         stops_s: if from_s > 0.0 { &stops } else { &[] },
+        adaptive: options.adaptive,
     };
+    // The end sample of one step is the start sample of the next unless the input jumped.
+    let mut prev: Option<(FanInput, FanOutputs)> = None;
     let stats = integrate(&system, &mut schedule, integrator, x0, &span, |s| {
-        let o0 = system.outputs(s.t0_s, &s.x0, &s.u0);
+        let o0 = match prev.take() {
+            Some((u, o)) if u == s.u0 => o,
+            _ => system.outputs(s.t0_s, &s.x0, &s.u0),
+        };
         let om = system.outputs(s.tm_s, &s.xm, &s.um);
         let o1 = system.outputs(s.t1_s, &s.x1, &s.u1);
         acc.add_step(&o0.sample, &om.sample, &o1.sample);
         if let Some(tr) = trace.as_mut() {
             tr.push(trace_row(s.t1_s, &o1, &s.u1));
         }
+        prev = Some((s.u1, o1));
     })?;
     Ok(FanRun {
         summary: acc.summary(),

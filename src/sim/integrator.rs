@@ -10,14 +10,20 @@ pub struct StepResult<const N: usize> {
     /// State at t + h.
     pub x_end: [f64; N],
     /// State at t + h/2 from the method's continuous extension (used for Simpson quadrature
-    /// of the outputs; order 3 for [`Rk4`], 1 for [`Euler`]).
+    /// of the outputs; order 3 for [`Rk4`], 1 for [`Euler`], cubic Hermite for
+    /// [`DormandPrince45`]).
     pub x_mid: [f64; N],
+    /// Local error estimate of `x_end` (zeros for methods without an embedded estimate).
+    pub x_err: [f64; N],
 }
 
-/// A one-step method. Implementations: [`Rk4`] (default) and [`Euler`] (test reference).
+/// A one-step method. Implementations: [`Rk4`] (default, fixed step), [`Euler`] (test
+/// reference) and [`DormandPrince45`] (embedded error estimate for adaptive steps).
 pub trait Integrator {
     /// Global order of accuracy.
     const ORDER: u32;
+    /// Whether `x_err` is a real error estimate, so the driver may adapt the step.
+    const ADAPTIVE: bool = false;
 
     /// Advance `x` from `t_s` by `h_s`. `f(t, x)` is the derivative; it is called with times
     /// in `[t_s, t_s + h_s]` only.
@@ -61,7 +67,11 @@ impl Integrator for Rk4 {
             x_end[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             x_mid[i] += h / 24.0 * (5.0 * k1[i] + 4.0 * k2[i] + 4.0 * k3[i] - k4[i]);
         }
-        StepResult { x_end, x_mid }
+        StepResult {
+            x_end,
+            x_mid,
+            x_err: [0.0; N],
+        }
     }
 }
 
@@ -81,6 +91,104 @@ impl Integrator for Euler {
         StepResult {
             x_end: axpy(x, h_s, &k1),
             x_mid: axpy(x, 0.5 * h_s, &k1),
+            x_err: [0.0; N],
+        }
+    }
+}
+
+/// Dormand–Prince 5(4) (Dormand & Prince 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*,
+/// table 5.2): fifth-order solution, embedded fourth-order error estimate, 7 evaluations
+/// per step (the last is f at the step end, used for the cubic Hermite midpoint
+/// x_m = (x₀ + x₁)/2 + h·(f₀ − f₁)/8).
+///
+/// Used with an error tolerance ([`crate::sim::Tolerance`]) to take long steps where the
+/// loop is at rest (e.g. between damper switches); with a fixed step it is simply a
+/// fifth-order method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct DormandPrince45;
+
+impl Integrator for DormandPrince45 {
+    const ORDER: u32 = 5;
+    const ADAPTIVE: bool = true;
+
+    #[inline]
+    fn step<const N: usize, F>(&self, f: &mut F, t_s: f64, x: &[f64; N], h_s: f64) -> StepResult<N>
+    where
+        F: FnMut(f64, &[f64; N]) -> [f64; N],
+    {
+        let h = h_s;
+        let comb = |ks: &[(&[f64; N], f64)]| {
+            let mut y = *x;
+            for (k, a) in ks {
+                for i in 0..N {
+                    y[i] += h * a * k[i];
+                }
+            }
+            y
+        };
+        let k1 = f(t_s, x);
+        let k2 = f(t_s + h / 5.0, &comb(&[(&k1, 1.0 / 5.0)]));
+        let k3 = f(
+            t_s + 0.3 * h,
+            &comb(&[(&k1, 3.0 / 40.0), (&k2, 9.0 / 40.0)]),
+        );
+        let k4 = f(
+            t_s + 0.8 * h,
+            &comb(&[(&k1, 44.0 / 45.0), (&k2, -56.0 / 15.0), (&k3, 32.0 / 9.0)]),
+        );
+        let k5 = f(
+            t_s + 8.0 / 9.0 * h,
+            &comb(&[
+                (&k1, 19372.0 / 6561.0),
+                (&k2, -25360.0 / 2187.0),
+                (&k3, 64448.0 / 6561.0),
+                (&k4, -212.0 / 729.0),
+            ]),
+        );
+        let k6 = f(
+            t_s + h,
+            &comb(&[
+                (&k1, 9017.0 / 3168.0),
+                (&k2, -355.0 / 33.0),
+                (&k3, 46732.0 / 5247.0),
+                (&k4, 49.0 / 176.0),
+                (&k5, -5103.0 / 18656.0),
+            ]),
+        );
+        let x_end = comb(&[
+            (&k1, 35.0 / 384.0),
+            (&k3, 500.0 / 1113.0),
+            (&k4, 125.0 / 192.0),
+            (&k5, -2187.0 / 6784.0),
+            (&k6, 11.0 / 84.0),
+        ]);
+        let k7 = f(t_s + h, &x_end);
+        // e = (b − b*)·k, b* = (5179/57600, 0, 7571/16695, 393/640, −92097/339200,
+        // 187/2100, 1/40).
+        let e = [
+            35.0 / 384.0 - 5179.0 / 57600.0,
+            500.0 / 1113.0 - 7571.0 / 16695.0,
+            125.0 / 192.0 - 393.0 / 640.0,
+            -2187.0 / 6784.0 + 92097.0 / 339200.0,
+            11.0 / 84.0 - 187.0 / 2100.0,
+            -1.0 / 40.0,
+        ];
+        let mut x_err = [0.0; N];
+        let mut x_mid = [0.0; N];
+        for i in 0..N {
+            x_err[i] = h
+                * (e[0] * k1[i]
+                    + e[1] * k3[i]
+                    + e[2] * k4[i]
+                    + e[3] * k5[i]
+                    + e[4] * k6[i]
+                    + e[5] * k7[i]);
+            x_mid[i] = 0.5 * (x[i] + x_end[i]) + h / 8.0 * (k1[i] - k7[i]);
+        }
+        StepResult {
+            x_end,
+            x_mid,
+            x_err,
         }
     }
 }

@@ -350,6 +350,7 @@ impl RoadProfile {
             last_line = line;
             let mut vals = [0.0f64; 3];
             let mut row_ok = true;
+            let mut time_ok = false;
             for (c, (name, accepted)) in COLS.iter().enumerate() {
                 let text = rec.get(idx[c]).unwrap_or("");
                 let parsed = text.parse::<f64>().ok().filter(|x| x.is_finite());
@@ -359,6 +360,9 @@ impl RoadProfile {
                     (1, Some(x)) => x >= 0.0,
                     (_, Some(x)) => (-100.0..=100.0).contains(&x),
                 };
+                if c == 0 {
+                    time_ok = ok;
+                }
                 if ok {
                     vals[c] = parsed.unwrap_or(0.0);
                 } else {
@@ -371,8 +375,12 @@ impl RoadProfile {
                     });
                 }
             }
-            if row_ok {
+            if time_ok {
+                // Monotonicity is checked against the previous readable time, even if that
+                // row is bad in another column.
                 last_t = vals[0];
+            }
+            if row_ok {
                 t.push(vals[0]);
                 v.push(kmh_to_m_s(vals[1]));
                 g.push(vals[2]);
