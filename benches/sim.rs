@@ -2,7 +2,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use motorsizer::sim::{
-    FanLoopParams, FanRunOptions, LoadCycle, RandomRoadSettings, RoadProfile, run_fan,
+    DormandPrince45, FanLoopParams, FanRunOptions, LoadCycle, RandomRoadSettings, RoadProfile,
+    Tolerance, run_fan, run_fan_with,
 };
 use std::hint::black_box;
 
@@ -12,6 +13,18 @@ fn fan_paper_duty(c: &mut Criterion) {
     c.bench_function("fan_paper_duty_one_period", |b| {
         b.iter(|| {
             run_fan(black_box(&p), &FanRunOptions::default())
+                .unwrap()
+                .summary
+        })
+    });
+    // The same run with adaptive Dormand–Prince 5(4) steps (default tolerance).
+    let adaptive = FanRunOptions {
+        adaptive: Some(Tolerance::default()),
+        ..Default::default()
+    };
+    c.bench_function("fan_paper_duty_one_period_dp45_adaptive", |b| {
+        b.iter(|| {
+            run_fan_with(black_box(&p), &adaptive, &DormandPrince45)
                 .unwrap()
                 .summary
         })

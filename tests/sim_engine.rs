@@ -172,12 +172,8 @@ fn switching_instant_is_a_step_boundary() {
         })
         .unwrap();
         assert!(hit, "no step ends at the switch for h = {h}");
-        for i in 0..2 {
-            assert!(
-                (r.x_end[i] - exact[i]).abs() < 1e-12,
-                "h = {h}: {:?}",
-                r.x_end
-            );
+        for (got, want) in r.x_end.iter().zip(&exact) {
+            assert!((got - want).abs() < 1e-12, "h = {h}: {:?}", r.x_end);
         }
     }
     // The lag: exact e^-t solution; both grids agree with it to RK4 accuracy, with no
