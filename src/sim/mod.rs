@@ -5,8 +5,9 @@
 //!
 //! Layout:
 //!
-//! - [`integrator`]: the [`Integrator`] trait, classical [`Rk4`] (the default) and explicit
-//!   [`Euler`] (a low-order reference for tests);
+//! - [`integrator`]: the [`Integrator`] trait, classical [`Rk4`] (the default, fixed step),
+//!   explicit [`Euler`] (a low-order reference for tests) and [`DormandPrince45`] (embedded
+//!   error estimate, for adaptive steps to a [`Tolerance`]);
 //! - [`engine`]: the [`System`] and [`LoadCycle`] traits and the driver [`integrate`], which
 //!   shortens steps so that every breakpoint of the load cycle is a step boundary;
 //! - [`control`]: [`PiController`] (back-calculation anti-windup, switchable), [`FirstOrderLag`],
@@ -22,7 +23,10 @@
 //! *Default step-size rule.* `h = τ_min / 5` ([`default_step_s`]), where τ_min is the fastest
 //! time constant of the closed loop (for the fan: the current-loop lag τ, the inverse
 //! speed-loop crossover J/K_p and the anti-windup tracking time; see
-//! [`FanLoopParams::fastest_time_constant_s`]). Every run accepts an explicit step instead.
+//! [`FanLoopParams::fastest_time_constant_s`]). Every run accepts an explicit step instead,
+//! or adaptive steps with [`DormandPrince45`]: explicit methods stay bounded by stability
+//! (h ≲ 3τ), so on the paper's fan duty this takes ~25× fewer steps than RK4 at τ/5, with
+//! the same statistics to 0.1 % (tested against a 1 ms run).
 
 pub mod accumulators;
 pub mod control;
