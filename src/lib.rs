@@ -15,6 +15,10 @@
 //! - [`traction`]: road load, traction force and gradeability, eq. (1)–(3);
 //! - [`fan`]: centrifugal fan load, acceleration, inertia and allowed speed, eq. (4)–(11);
 //! - [`hydraulic`]: RMS power of hydraulic consumers, eq. (12);
+//! - [`sim`]: the time-domain simulation engine (integrators, controls, road profiles, loops);
+//! - [`reference`]: the paper's sizing of each drive for a study;
+//! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
+//! - [`run`]: the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel).
 //!
 //! The library never prints; the `motorsizer` binary does.
@@ -34,6 +38,7 @@ mod physics_error;
 pub mod reference;
 pub mod run;
 pub mod screen;
+pub mod sim;
 pub mod study;
 pub mod traction;
 pub mod units;
