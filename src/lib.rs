@@ -39,6 +39,7 @@ pub mod reference;
 pub mod run;
 pub mod screen;
 pub mod sim;
+pub mod simulate;
 pub mod study;
 pub mod traction;
 pub mod units;

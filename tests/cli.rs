@@ -111,9 +111,86 @@ fn every_subcommand_has_help() {
         vec!["catalog", "--help"],
         vec!["catalog", "check", "--help"],
         vec!["catalog", "list", "--help"],
+        vec!["simulate", "--help"],
     ] {
         let o = motorsizer(&args);
         assert_eq!(o.status.code(), Some(0), "{args:?}");
         assert!(text(&o).contains("Usage"), "{args:?}");
     }
+}
+
+#[test]
+fn simulate_fan_writes_trace_and_summary_deterministically() {
+    let a = scratch("sim-fan-a");
+    let b = scratch("sim-fan-b");
+    for d in [&a, &b] {
+        let o = motorsizer(&[
+            "simulate",
+            "studies/paper-2018.toml",
+            "--drive",
+            "fan",
+            "--out",
+            &d.display().to_string(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    }
+    let trace = std::fs::read(a.join("trace.csv")).unwrap();
+    assert_eq!(
+        trace,
+        std::fs::read(b.join("trace.csv")).unwrap(),
+        "same study, same bytes"
+    );
+    let header = String::from_utf8_lossy(&trace)
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    assert_eq!(
+        header,
+        "time_s,speed_ref_rpm,motor_speed_rpm,torque_cmd_nm,torque_nm,load_torque_nm,damper_open,power_kw"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    // The closed-loop RMS over start-up plus one period is close to eq. (6)'s 27.85 N m (the
+    // simulated start-up is eq. (8) plus 10 % settling with the damper open).
+    let rms = json["results"]["rms_torque_nm"].as_f64().unwrap();
+    assert!((rms - 27.85).abs() < 0.3, "{rms}");
+    assert!(json["parameters"]["set_point_rpm"].as_f64().is_some());
+    for d in [a, b] {
+        std::fs::remove_dir_all(d).unwrap();
+    }
+}
+
+#[test]
+fn simulate_rejects_bad_arguments_as_bad_input() {
+    let out = scratch("sim-bad");
+    let o = motorsizer(&[
+        "simulate",
+        "studies/paper-2018.toml",
+        "--drive",
+        "fan",
+        "--speed-rpm",
+        "-5",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--speed-rpm -5"));
+    let o = motorsizer(&[
+        "simulate",
+        "studies/paper-2018.toml",
+        "--drive",
+        "fan",
+        "--motor",
+        "emrax-268-mv-cc",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "a traction motor is not a fan motor: {}",
+        text(&o)
+    );
+    assert!(!out.exists());
 }

@@ -2,6 +2,7 @@
 
 mod catalog_cmd;
 mod run_cmd;
+mod simulate_cmd;
 
 use std::path::PathBuf;
 
@@ -30,6 +31,8 @@ pub struct Cli {
 enum Command {
     /// Run a study: size the three drives from the catalog and write the results.
     Run(run_cmd::RunArgs),
+    /// Simulate one drive in closed loop and write its trace and summary.
+    Simulate(simulate_cmd::SimulateArgs),
     /// Inspect a motor catalog.
     #[command(subcommand)]
     Catalog(catalog_cmd::CatalogCommand),
@@ -68,6 +71,7 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
             out: None,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
+        Some(Command::Simulate(args)) => simulate_cmd::run(args),
         Some(Command::Catalog(c)) => catalog_cmd::run(c),
     }
 }

@@ -1,9 +1,11 @@
 //! Outputs: result files written so that nothing already written is lost or half-overwritten.
 //!
 //! - [`summary`] writes `summary.json`;
-//! - [`designs_csv`] writes `designs.csv`.
+//! - [`designs_csv`] writes `designs.csv`;
+//! - [`simulation`]: `simulate`'s `summary.json`.
 
 pub mod designs_csv;
+pub mod simulation;
 pub mod summary;
 
 use std::io::Write;

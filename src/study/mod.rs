@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 
 use crate::fan::{FanDuty, FanGeometry, FanLoad};
 use crate::hydraulic::HydraulicScenario;
+use crate::sim::RandomRoadSettings;
 use crate::traction::{Gearbox, Requirements, Vehicle};
 
 pub use validate::Problem;
@@ -145,6 +146,32 @@ pub struct SweepSettings {
     pub seed: u64,
 }
 
+/// Where the traction mission's road comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RoadSource {
+    /// A seeded random profile (section 2.2, Table 2 by default); the seed is set per run.
+    Random(RandomRoadSettings),
+    /// A user profile CSV (`time_s, speed_kmh, grade_pct`), path resolved against the study.
+    Csv(PathBuf),
+}
+
+/// Time-domain simulation settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationSettings {
+    /// Dominant time constant of motor + inner current loop, s.
+    pub current_loop_time_constant_s: f64,
+    /// Crossover of the fan speed loop, rad/s.
+    pub fan_speed_bandwidth_rad_s: f64,
+    /// Crossover of the traction speed loop, rad/s.
+    pub traction_speed_bandwidth_rad_s: f64,
+    /// Fixed integration step override, s.
+    pub step_s: Option<f64>,
+    /// Damper periods after the fan start-up.
+    pub fan_periods: u32,
+    /// The traction mission's road.
+    pub road: RoadSource,
+}
+
 /// A validated study. Every number is finite and in range; every physics type is built.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -170,6 +197,8 @@ pub struct Study {
     pub hydraulic: HydraulicStudy,
     /// Sweep settings.
     pub sweep: SweepSettings,
+    /// Time-domain simulation settings.
+    pub simulation: SimulationSettings,
 }
 
 impl Study {

@@ -37,6 +37,9 @@ pub struct StudyFile {
     /// Sweep settings.
     #[serde(default)]
     pub sweep: SweepFile,
+    /// Time-domain simulation settings.
+    #[serde(default)]
+    pub simulation: SimulationFile,
 }
 
 /// `[vehicle]`
@@ -211,4 +214,59 @@ pub struct SweepFile {
     /// Base seed of the random road-grade profiles.
     #[serde(default)]
     pub seed: Option<Spanned<i64>>,
+}
+
+/// `[simulation]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationFile {
+    /// Dominant time constant of motor + inner current loop.
+    #[serde(default)]
+    pub current_loop_time_constant_s: Option<Num>,
+    /// Crossover of the fan speed loop.
+    #[serde(default)]
+    pub fan_speed_bandwidth_rad_s: Option<Num>,
+    /// Crossover of the traction speed loop.
+    #[serde(default)]
+    pub traction_speed_bandwidth_rad_s: Option<Num>,
+    /// Fixed integration step (default: from the fastest time constant).
+    #[serde(default)]
+    pub step_s: Option<Num>,
+    /// Damper periods simulated after the fan start-up.
+    #[serde(default)]
+    pub fan_periods: Option<Spanned<i64>>,
+    /// The road profile of the traction mission.
+    #[serde(default)]
+    pub road: Option<RoadFile>,
+}
+
+/// `[simulation.road]`
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoadFile {
+    #[serde(default)]
+    pub mission_s: Option<Num>,
+    #[serde(default)]
+    pub change_interval_s: Option<Num>,
+    #[serde(default)]
+    pub max_rate_pct_s: Option<Num>,
+    /// Speed reference of the random profile (default: the cleaning speed).
+    #[serde(default)]
+    pub speed_kmh: Option<Num>,
+    /// A user profile (`time_s, speed_kmh, grade_pct`) instead of the random one, relative to
+    /// the study file.
+    #[serde(default)]
+    pub profile_csv: Option<Spanned<String>>,
+    /// Grade bands of the random profile (default: Table 2 of the paper).
+    #[serde(default)]
+    pub bands: Option<Vec<BandFile>>,
+}
+
+/// One grade band of `[simulation.road] bands`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BandFile {
+    pub lo_pct: Num,
+    pub hi_pct: Num,
+    pub time_fraction: Num,
 }

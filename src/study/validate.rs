@@ -7,13 +7,16 @@ use toml::Spanned;
 
 use super::raw::{self, Num};
 use super::{
-    FanInertia, FanRating, FanStudy, HydraulicStudy, MotorSelection, Study, SweepSettings,
-    TractionStudy,
+    FanInertia, FanRating, FanStudy, HydraulicStudy, MotorSelection, RoadSource,
+    SimulationSettings, Study, SweepSettings, TractionStudy,
 };
 use crate::fan::{FanDuty, FanGeometry, FanLoad, Ring};
 use crate::hydraulic::{Consumer, ConsumerLoad, HydraulicScenario, Pulse};
+use crate::sim::{GradeBand, RandomRoadSettings};
 use crate::traction::{Gearbox, Requirements, Vehicle};
-use crate::units::{STANDARD_GRAVITY_M_S2, grade_pct_to_rad, kmh_to_m_s, kw_to_w, rpm_to_rad_s};
+use crate::units::{
+    STANDARD_GRAVITY_M_S2, grade_pct_to_rad, kmh_to_m_s, kw_to_w, m_s_to_kmh, rpm_to_rad_s,
+};
 
 /// One bad value of a study file.
 #[derive(Debug, Clone, PartialEq)]
@@ -289,6 +292,7 @@ pub(super) fn study(
     let fan = fan(&mut c, &file.fan);
     let hydraulic = hydraulic(&mut c, &file.hydraulic);
     let sweep = sweep(&mut c, &file.sweep, &fan);
+    let simulation = simulation(&mut c, &file.simulation, &requirements, &sweep, base_dir);
 
     if !c.problems.is_empty() {
         return Err(c.problems);
@@ -305,6 +309,7 @@ pub(super) fn study(
         fan,
         hydraulic,
         sweep,
+        simulation,
     })
 }
 
@@ -609,5 +614,186 @@ fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettin
         },
         road_profiles,
         seed,
+    }
+}
+
+fn simulation(
+    c: &mut Checker<'_>,
+    s: &raw::SimulationFile,
+    req: &Requirements,
+    sweep: &SweepSettings,
+    base_dir: &Path,
+) -> SimulationSettings {
+    let tau = c.opt(
+        "simulation.current_loop_time_constant_s",
+        &s.current_loop_time_constant_s,
+        Range::Positive,
+        0.010,
+    );
+    let fan_bw = c.opt(
+        "simulation.fan_speed_bandwidth_rad_s",
+        &s.fan_speed_bandwidth_rad_s,
+        Range::Positive,
+        0.25 / tau,
+    );
+    let traction_bw = c.opt(
+        "simulation.traction_speed_bandwidth_rad_s",
+        &s.traction_speed_bandwidth_rad_s,
+        Range::Positive,
+        0.25 / tau,
+    );
+    for (key, bw, n) in [
+        (
+            "simulation.fan_speed_bandwidth_rad_s",
+            fan_bw,
+            &s.fan_speed_bandwidth_rad_s,
+        ),
+        (
+            "simulation.traction_speed_bandwidth_rad_s",
+            traction_bw,
+            &s.traction_speed_bandwidth_rad_s,
+        ),
+    ] {
+        if let Some(n) = n
+            && bw * tau >= 1.0
+        {
+            c.relation(
+                key,
+                n,
+                format!(
+                    "a bandwidth below 1/current_loop_time_constant_s = {}",
+                    1.0 / tau
+                ),
+            );
+        }
+    }
+    let step_s = s
+        .step_s
+        .as_ref()
+        .map(|n| c.num("simulation.step_s", n, Range::Between(1e-6, 10.0)));
+    let fan_periods = match &s.fan_periods {
+        Some(n) if (1..=10_000).contains(n.get_ref()) => *n.get_ref() as u32,
+        Some(n) => {
+            c.push(
+                n.span(),
+                "simulation.fan_periods",
+                n.get_ref().to_string(),
+                "an integer in [1, 10000]".into(),
+            );
+            1
+        }
+        None => 1,
+    };
+    let road = match &s.road {
+        Some(r) if r.profile_csv.is_some() => {
+            let p = r
+                .profile_csv
+                .as_ref()
+                .map(|p| p.get_ref().clone())
+                .unwrap_or_default();
+            RoadSource::Csv(base_dir.join(p))
+        }
+        r => {
+            let d = RandomRoadSettings::default();
+            let (mission_s, change_interval_s, max_rate_pct_s, speed_kmh, bands) = match r {
+                Some(r) => (
+                    c.opt(
+                        "simulation.road.mission_s",
+                        &r.mission_s,
+                        Range::Positive,
+                        d.mission_s,
+                    ),
+                    c.opt(
+                        "simulation.road.change_interval_s",
+                        &r.change_interval_s,
+                        Range::Positive,
+                        d.change_interval_s,
+                    ),
+                    c.opt(
+                        "simulation.road.max_rate_pct_s",
+                        &r.max_rate_pct_s,
+                        Range::Positive,
+                        d.max_rate_pct_s,
+                    ),
+                    c.opt(
+                        "simulation.road.speed_kmh",
+                        &r.speed_kmh,
+                        Range::Positive,
+                        m_s_to_kmh(req.cleaning_speed_m_s),
+                    ),
+                    match &r.bands {
+                        Some(b) => b
+                            .iter()
+                            .enumerate()
+                            .map(|(i, b)| GradeBand {
+                                lo_pct: c.num(
+                                    &format!("simulation.road.bands[{i}].lo_pct"),
+                                    &b.lo_pct,
+                                    Range::Between(-100.0, 100.0),
+                                ),
+                                hi_pct: c.num(
+                                    &format!("simulation.road.bands[{i}].hi_pct"),
+                                    &b.hi_pct,
+                                    Range::Between(-100.0, 100.0),
+                                ),
+                                time_fraction: c.num(
+                                    &format!("simulation.road.bands[{i}].time_fraction"),
+                                    &b.time_fraction,
+                                    Range::Fraction,
+                                ),
+                            })
+                            .collect(),
+                        None => d.bands.clone(),
+                    },
+                ),
+                None => (
+                    d.mission_s,
+                    d.change_interval_s,
+                    d.max_rate_pct_s,
+                    m_s_to_kmh(req.cleaning_speed_m_s),
+                    d.bands.clone(),
+                ),
+            };
+            let settings = RandomRoadSettings {
+                bands,
+                mission_s,
+                change_interval_s,
+                max_rate_pct_s,
+                speed_kmh,
+                seed: sweep.seed,
+            };
+            // Cross-field checks (fractions summing to 1, lo <= hi) belong to the profile.
+            if c.problems.is_empty()
+                && let Err(e) = settings.validate()
+                && let Some(r) = r
+            {
+                let span = r
+                    .mission_s
+                    .as_ref()
+                    .map(|n| n.span())
+                    .or_else(|| {
+                        r.bands
+                            .as_ref()
+                            .and_then(|b| b.first())
+                            .map(|b| b.lo_pct.span())
+                    })
+                    .unwrap_or(0..0);
+                c.push(
+                    span,
+                    "simulation.road",
+                    String::new(),
+                    format!("inconsistent road settings: {e}"),
+                );
+            }
+            RoadSource::Random(settings)
+        }
+    };
+    SimulationSettings {
+        current_loop_time_constant_s: tau,
+        fan_speed_bandwidth_rad_s: fan_bw,
+        traction_speed_bandwidth_rad_s: traction_bw,
+        step_s,
+        fan_periods,
+        road,
     }
 }

@@ -1,0 +1,133 @@
+//! `motorsizer simulate STUDY --drive traction|fan ... --out DIR`.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use motorsizer::catalog::{Catalog, Role};
+use motorsizer::output::{self, simulation::FanSimulation};
+use motorsizer::reference::motor_for;
+use motorsizer::sim::{self, DormandPrince45, FanRunOptions, Rk4, Tolerance};
+use motorsizer::study::Study;
+use motorsizer::units::rpm_to_rad_s;
+
+use super::Failure;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DriveArg {
+    /// The traction drive on the study's road profile.
+    Traction,
+    /// The centrifugal fan: start-up and damper periods.
+    Fan,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The study TOML file.
+    pub study: PathBuf,
+    /// Which drive to simulate.
+    #[arg(long, value_enum)]
+    pub drive: DriveArg,
+    /// Catalog motor id (default: the study's reference motor; for the fan, none: the
+    /// study's inertia and acceleration-torque limit alone).
+    #[arg(long)]
+    pub motor: Option<String>,
+    /// Traction gear ratio (default: the study's gearbox ratio).
+    #[arg(long, allow_negative_numbers = true)]
+    pub ratio: Option<f64>,
+    /// Fan speed set-point, min^-1 (default: the study's set_point_rpm).
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed_rpm: Option<f64>,
+    /// Seed of the random road profile (default: the study's sweep.seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Fixed RK4 step, s (default: adaptive Dormand-Prince, checked against a 1 ms RK4
+    /// reference).
+    #[arg(long, allow_negative_numbers = true)]
+    pub step_s: Option<f64>,
+    /// Output folder for trace.csv and summary.json.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn positive(name: &str, v: Option<f64>) -> Result<(), Failure> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(Failure::bad_input(format!(
+            "--{name} {x}: expected a finite number > 0"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+pub fn run(args: SimulateArgs) -> Result<(), Failure> {
+    positive("ratio", args.ratio)?;
+    positive("speed-rpm", args.speed_rpm)?;
+    positive("step-s", args.step_s)?;
+    let study = Study::load(&args.study).map_err(Failure::bad_input)?;
+    let catalog = Catalog::load(&study.catalog_path).map_err(Failure::bad_input)?;
+    match args.drive {
+        DriveArg::Fan => fan(&args, &study, &catalog),
+        DriveArg::Traction => Err(Failure::other(
+            "simulate --drive traction: the traction loop is not available yet",
+        )),
+    }
+}
+
+fn fan(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(), Failure> {
+    let motor = match &args.motor {
+        Some(id) => Some(motor_for(catalog, "--motor", id, Role::Fan).map_err(Failure::bad_input)?),
+        None => None,
+    };
+    let params = motorsizer::simulate::fan_params(study, motor, args.speed_rpm.map(rpm_to_rad_s))
+        .map_err(Failure::other)?;
+    let mut options = FanRunOptions {
+        keep_trace: true,
+        cont_torque_nm: motor.map(|m| m.cont_torque_nm),
+        ..FanRunOptions::default()
+    };
+    let (run, integrator) = match args.step_s {
+        Some(h) => {
+            options.step_s = Some(h);
+            (sim::run_fan_with(&params, &options, &Rk4), "rk4")
+        }
+        None => {
+            options.adaptive = Some(Tolerance::default());
+            (
+                sim::run_fan_with(&params, &options, &DormandPrince45),
+                "dormand-prince-45",
+            )
+        }
+    };
+    let run = run.map_err(Failure::other)?;
+    let mut trace = Vec::new();
+    sim::write_trace_csv(run.trace.as_deref().unwrap_or(&[]), &mut trace)
+        .map_err(Failure::other)?;
+    let trace_path = args.out.join("trace.csv");
+    output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
+    let summary = FanSimulation::new(
+        &study.name,
+        motor.map(|m| m.id.as_str()),
+        &params,
+        &run,
+        integrator,
+    );
+    let summary_path = args.out.join("summary.json");
+    output::write_json(&summary_path, &summary).map_err(Failure::other)?;
+    let r = &summary.results;
+    println!(
+        "fan at {:.0} rpm, J = {:.4} kg m2: start-up {:.2} s, peak torque {:.2} N m at {:.2} s, \
+         RMS torque {:.2} N m over {:.1} s, largest speed error after start-up {:.2} rpm, \
+         shaft energy {:.3} kWh",
+        summary.parameters.set_point_rpm,
+        summary.parameters.inertia_kgm2,
+        r.startup_s,
+        r.accumulated.peak_torque_nm,
+        r.accumulated.peak_torque_time_s,
+        r.accumulated.rms_torque_nm,
+        r.accumulated.duration_s,
+        r.max_speed_error_rpm,
+        r.accumulated.energy_motoring_kwh,
+    );
+    println!("wrote {}", trace_path.display());
+    println!("wrote {}", summary_path.display());
+    Ok(())
+}

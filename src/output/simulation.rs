@@ -1,0 +1,145 @@
+//! `simulate`'s `summary.json`: the parameters used and the accumulators of one closed-loop
+//! run, units in the key names.
+
+use serde::Serialize;
+
+use crate::sim::{FanLoopParams, FanRun, RunSummary};
+use crate::units::{j_to_kwh, rad_s_to_rpm};
+
+/// The accumulators of a run, in output units.
+#[derive(Debug, Clone, Serialize)]
+pub struct Accumulated {
+    /// Length of the statistics window.
+    pub duration_s: f64,
+    /// Largest |torque|.
+    pub peak_torque_nm: f64,
+    /// When it occurred.
+    pub peak_torque_time_s: f64,
+    /// RMS torque over the window.
+    pub rms_torque_nm: f64,
+    /// Time with |torque| above the motor's continuous torque.
+    pub time_above_cont_s: f64,
+    /// Time with the torque command at its limit.
+    pub time_at_limit_s: f64,
+    /// Shaft energy while motoring.
+    pub energy_motoring_kwh: f64,
+    /// Shaft energy while regenerating (≤ 0).
+    pub energy_regen_kwh: f64,
+}
+
+impl Accumulated {
+    /// Converts a [`RunSummary`].
+    pub fn of(s: &RunSummary) -> Accumulated {
+        Accumulated {
+            duration_s: s.duration_s,
+            peak_torque_nm: s.peak_torque_nm,
+            peak_torque_time_s: s.peak_torque_time_s,
+            rms_torque_nm: s.rms_torque_nm,
+            time_above_cont_s: s.time_above_cont_s,
+            time_at_limit_s: s.time_at_limit_s,
+            energy_motoring_kwh: j_to_kwh(s.energy_motoring_j),
+            energy_regen_kwh: j_to_kwh(s.energy_regen_j),
+        }
+    }
+}
+
+/// The parameters of a fan run.
+#[derive(Debug, Clone, Serialize)]
+pub struct FanParameters {
+    /// Catalog motor, if any.
+    pub motor_id: Option<String>,
+    /// Speed set-point.
+    pub set_point_rpm: f64,
+    /// Total rotating inertia.
+    pub inertia_kgm2: f64,
+    /// k₁.
+    pub k1_nms2_per_rad2: f64,
+    /// k₂.
+    pub k2_nms2_per_rad2: f64,
+    /// Damper period.
+    pub period_s: f64,
+    /// Damper open fraction.
+    pub open_fraction: f64,
+    /// Damper periods after the start-up.
+    pub periods: u32,
+    /// Fixed torque limit (acceleration torque).
+    pub torque_limit_nm: Option<f64>,
+    /// Current-loop time constant.
+    pub current_loop_time_constant_s: f64,
+    /// PI proportional gain.
+    pub kp_nm_s_per_rad: f64,
+    /// PI integral gain.
+    pub ki_nm_per_rad: f64,
+    /// Integrator used.
+    pub integrator: &'static str,
+    /// Nominal (or first) step.
+    pub step_s: f64,
+}
+
+/// The results of a fan run.
+#[derive(Debug, Clone, Serialize)]
+pub struct FanResults {
+    /// Accumulators over the whole run (start-up included, as the paper's RMS).
+    #[serde(flatten)]
+    pub accumulated: Accumulated,
+    /// Largest |speed error| after the start-up.
+    pub max_speed_error_rpm: f64,
+    /// Length of the start-up phase.
+    pub startup_s: f64,
+    /// End of the run.
+    pub end_s: f64,
+    /// Accepted steps.
+    pub steps: u64,
+}
+
+/// `summary.json` of `simulate --drive fan`.
+#[derive(Debug, Clone, Serialize)]
+pub struct FanSimulation {
+    /// Study name.
+    pub study: String,
+    /// `"fan"`.
+    pub drive: &'static str,
+    /// Parameters used.
+    pub parameters: FanParameters,
+    /// Results.
+    pub results: FanResults,
+}
+
+impl FanSimulation {
+    /// Builds the summary of a fan run.
+    pub fn new(
+        study: &str,
+        motor_id: Option<&str>,
+        p: &FanLoopParams,
+        run: &FanRun,
+        integrator: &'static str,
+    ) -> FanSimulation {
+        FanSimulation {
+            study: study.to_string(),
+            drive: "fan",
+            parameters: FanParameters {
+                motor_id: motor_id.map(str::to_string),
+                set_point_rpm: rad_s_to_rpm(p.speed_setpoint_rad_s),
+                inertia_kgm2: p.inertia_kgm2,
+                k1_nms2_per_rad2: p.load.k_open,
+                k2_nms2_per_rad2: p.load.k_damped,
+                period_s: p.duty.period_s,
+                open_fraction: p.duty.open_fraction,
+                periods: p.periods,
+                torque_limit_nm: p.torque_limit.fixed_nm,
+                current_loop_time_constant_s: p.lag.tau_s,
+                kp_nm_s_per_rad: p.controller.gains.kp,
+                ki_nm_per_rad: p.controller.gains.ki,
+                integrator,
+                step_s: run.step_s,
+            },
+            results: FanResults {
+                accumulated: Accumulated::of(&run.summary),
+                max_speed_error_rpm: rad_s_to_rpm(run.summary.max_speed_error),
+                startup_s: run.startup_s,
+                end_s: run.end_s,
+                steps: run.steps,
+            },
+        }
+    }
+}
