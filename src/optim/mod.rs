@@ -2,6 +2,7 @@
 //!
 //! - [`scalar`]: one-dimensional root finding and bounded minimisation (argmin's Brent solvers).
 
+pub mod pareto;
 pub mod scalar;
 
 /// Failures of the optimisation layer: bad brackets, non-convergence, or an error raised by the
