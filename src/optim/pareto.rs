@@ -116,7 +116,7 @@ mod tests {
             }
             // Every input point is dominated by or equal to a front point.
             for q in &p {
-                prop_assert!(f.iter().any(|x| dominates(x, q) || (x.a == q.a && x.b == q.b)));
+                prop_assert!(f.iter().any(|x| x.a <= q.a && x.b <= q.b));
             }
         }
 
