@@ -41,6 +41,7 @@ pub mod screen;
 pub mod sim;
 pub mod simulate;
 pub mod study;
+pub mod sweep;
 pub mod traction;
 pub mod units;
 

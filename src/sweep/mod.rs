@@ -1,0 +1,6 @@
+//! Parametric sweeps over motor × gear ratio × fan set-point × duty: the design space, the
+//! parallel runner that streams results in design order, and the drive-set optimisation.
+
+pub mod runner;
+
+pub use runner::{Progress, run_blocks};
