@@ -1,7 +1,9 @@
 //! Optimisation adapters. Nothing outside this module names argmin or clarabel types.
 //!
 //! - [`scalar`]: one-dimensional root finding and bounded minimisation (argmin's Brent solvers).
+//! - [`qp`]: convex quadratic programs and non-negative least squares (clarabel).
 
+pub mod qp;
 pub mod scalar;
 
 /// Failures of the optimisation layer: bad brackets, non-convergence, or an error raised by the
