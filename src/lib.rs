@@ -31,6 +31,7 @@ pub mod duty;
 pub mod envelope;
 pub mod fan;
 pub mod hydraulic;
+pub mod losses;
 pub mod optim;
 pub mod output;
 pub mod paper;
@@ -40,6 +41,7 @@ pub mod run;
 pub mod screen;
 pub mod sim;
 pub mod study;
+pub mod thermal;
 pub mod traction;
 pub mod units;
 
