@@ -7,7 +7,9 @@
 //! - the winding temperature reached after holding the peak torque for `peak_duration_s` from
 //!   the continuous steady state (how far above the limit the datasheet's overload goes);
 //! - the time to reach the limit at peak torque from a cold start (sink temperature), and its
-//!   ratio to `peak_duration_s` (≥ 1: the datasheet's overload is thermally possible from cold).
+//!   ratio to `peak_duration_s` (≥ 1: the datasheet's overload is thermally possible from cold);
+//! - the share of the motor's heat capacity that the catalog's time constant gives the winding
+//!   (above 1 the time constant and the rated losses contradict each other).
 
 use super::{ThermalError, ThermalModel, ThermalSettings};
 use crate::catalog::Motor;
@@ -25,12 +27,17 @@ pub struct PeakConsistency {
     /// Winding temperature after `peak_duration_s` at peak torque from the continuous steady
     /// state, °C.
     pub temp_after_peak_from_cont_c: f64,
-    /// `temp_after_peak_from_cont_c − limit`, K (≥ 0 by construction).
+    /// `temp_after_peak_from_cont_c − limit`, K (≥ 0 up to rounding: 0 when the peak torque
+    /// equals the continuous torque).
     pub overshoot_k: f64,
     /// Time to reach the limit at peak torque from a cold start, s; `None` if never reached.
     pub time_to_limit_from_cold_s: Option<f64>,
     /// `time_to_limit_from_cold_s / peak_duration_s`; `None` if never reached.
     pub cold_ratio: Option<f64>,
+    /// Winding capacity C_w = τ·G_wh over the whole motor's capacity m·c: above 1 the
+    /// catalog's time constant is too long for the rated losses (the winding would hold more
+    /// heat than the whole machine).
+    pub winding_capacity_share: f64,
 }
 
 /// Peak-rating consistency of `motor` (see the module doc).
@@ -83,5 +90,7 @@ pub fn peak_consistency(
         overshoot_k: after.winding_c - limit,
         time_to_limit_from_cold_s: time_to_limit,
         cold_ratio: time_to_limit.map(|t| t / motor.peak_duration_s),
+        winding_capacity_share: m.params.c_winding_j_per_k
+            / (motor.mass_kg * settings.housing_specific_heat_j_per_kg_k),
     })
 }

@@ -254,6 +254,10 @@ pub struct Repetition {
     pub converged: bool,
     /// Largest change of a node's cycle-start temperature over the last cycle, K.
     pub last_change_k: f64,
+    /// Estimated distance of `start` from the periodic state, `last_change_k·ρ/(1 − ρ)` with ρ
+    /// the cycle's spectral radius, K (asymptotically exact once the slowest mode dominates;
+    /// infinite on runaway).
+    pub estimated_error_k: f64,
     /// Temperatures at the start of the last cycle.
     pub start: NodeTemps,
     /// Peak winding temperature over the last cycle, °C.
@@ -596,10 +600,17 @@ impl ThermalModel {
             }
         }
         let last = self.simulate(segments, s, false, 0)?;
+        let rho = spectral_radius(&self.cycle_map(segments).0);
+        let estimated_error_k = if rho < 1.0 {
+            last_change_k * rho / (1.0 - rho)
+        } else {
+            f64::INFINITY
+        };
         Ok(Repetition {
             cycles,
             converged: last_change_k < tol_k,
             last_change_k,
+            estimated_error_k,
             start: s,
             peak_winding_c: last.peak_winding_c,
         })
