@@ -146,7 +146,11 @@ fn continuous_rating_settles_at_the_winding_limit() {
             .unwrap()
             .unwrap();
         assert!((ss.winding_c - m.max_winding_temp_c).abs() < 1e-9, "{id}");
-        // Just above the rating fails, just below passes.
+        // The rating itself passes (margin 0); just above fails, just below passes.
+        let at = model
+            .check_cycle(&[LoadSegment::new(1.0, m.cont_torque_nm, m.base_speed_rad_s)])
+            .unwrap();
+        assert!(at.passed && at.margin_k.abs() < 1e-9, "{id}: {at:?}");
         let over = model
             .check_cycle(&[LoadSegment::new(
                 1.0,

@@ -112,7 +112,7 @@ impl Qp {
         self.n
     }
 
-    /// Adds `value` to the symmetric entries P[i][j] = P[j][i] (only the upper triangle is kept).
+    /// Adds `value` to the symmetric entries P(i, j) = P(j, i) (only the upper triangle is kept).
     pub fn add_p(&mut self, i: usize, j: usize, value: f64) -> Result<(), OptimError> {
         self.check_col(i)?;
         self.check_col(j)?;
@@ -120,7 +120,7 @@ impl Qp {
         Ok(())
     }
 
-    /// Adds `value` to q[i].
+    /// Adds `value` to q(i).
     pub fn add_q(&mut self, i: usize, value: f64) -> Result<(), OptimError> {
         self.check_col(i)?;
         self.q[i] += value;

@@ -57,6 +57,10 @@ pub fn default_winding_drop_fraction(cooling: Cooling) -> f64 {
     }
 }
 
+/// Rounding allowance of [`ThermalCheck::passed`], K: a cycle that reaches the limit exactly
+/// (e.g. the continuous rating, whose steady state *is* the limit) passes.
+pub const PASS_TOLERANCE_K: f64 = 1e-9;
+
 /// Errors of the thermal layer: inputs outside the model's domain, solver failures.
 #[derive(Debug, thiserror::Error)]
 pub enum ThermalError {
@@ -273,7 +277,7 @@ pub struct ThermalCheck {
     pub limit_c: f64,
     /// `limit_c − peak_winding_c`, K (negative: over the limit).
     pub margin_k: f64,
-    /// Whether the peak stays at or below the limit.
+    /// Whether the peak stays at or below the limit (within [`PASS_TOLERANCE_K`]).
     pub passed: bool,
     /// Whether the winding runs away (no periodic steady state).
     pub runaway: bool,
@@ -627,7 +631,7 @@ impl ThermalModel {
                     peak_winding_c: peak,
                     limit_c,
                     margin_k: limit_c - peak,
-                    passed: peak <= limit_c,
+                    passed: peak <= limit_c + PASS_TOLERANCE_K,
                     runaway: false,
                 }
             }
