@@ -15,10 +15,13 @@
 //! - [`traction`]: road load, traction force and gradeability, eq. (1)–(3);
 //! - [`fan`]: centrifugal fan load, acceleration, inertia and allowed speed, eq. (4)–(11);
 //! - [`hydraulic`]: RMS power of hydraulic consumers, eq. (12);
+//! - [`losses`]: motor and inverter losses, efficiency-map fit, mission energy, battery size;
+//! - [`thermal`]: lumped thermal network, periodic steady state, the thermal check;
 //! - [`sim`]: the time-domain simulation engine (integrators, controls, road profiles, loops);
-//! - [`reference`]: the paper's sizing of each drive for a study;
+//! - [`reference`](mod@reference): the paper's sizing of each drive for a study;
 //! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
-//! - [`run`]: the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
+//! - [`sweep`]: the parallel design sweeps;
+//! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel).
 //!
 //! The library never prints; the `motorsizer` binary does.
@@ -31,6 +34,7 @@ pub mod duty;
 pub mod envelope;
 pub mod fan;
 pub mod hydraulic;
+pub mod losses;
 pub mod optim;
 pub mod output;
 pub mod paper;
@@ -42,6 +46,7 @@ pub mod sim;
 pub mod simulate;
 pub mod study;
 pub mod sweep;
+pub mod thermal;
 pub mod traction;
 pub mod units;
 
