@@ -253,7 +253,7 @@ pub struct HydraulicReference {
 /// Section 4 of the paper for the study's consumers.
 pub fn hydraulic_reference(study: &Study) -> Result<HydraulicReference, SizingError> {
     let h = ctx(
-        hydraulic::size(&study.hydraulic.scenario),
+        hydraulic::size(study.hydraulic.reference_scenario()),
         "hydraulic RMS power, eq. (12)",
     )?;
     Ok(HydraulicReference {

@@ -151,6 +151,7 @@ fn candidates<'a>(
 ) -> Result<Vec<&'a Motor>, SizingError> {
     match selection {
         MotorSelection::ByRole => Ok(catalog.by_role(drive.role()).collect()),
+        MotorSelection::All => Ok(catalog.motors().iter().collect()),
         MotorSelection::Ids(ids) => ids
             .iter()
             .map(|id| motor_for(catalog, key, id, drive.role()))
@@ -327,15 +328,14 @@ fn hydraulic_design(study: &Study, m: &Motor, h: &hydraulic::HydraulicSizing) ->
 /// Screens every candidate motor of every drive of `study`.
 pub fn screen(study: &Study, catalog: &Catalog) -> Result<Screening, SizingError> {
     let mut designs = Vec::new();
-    let (lo, hi) = study.traction.ratio_range;
-    let ratios = ratio_grid(lo, hi, study.sweep.gear_ratio_step);
+    let ratios = &study.sweep.gear_ratios;
     for m in candidates(
         catalog,
         &study.traction.motors,
         "traction.motors",
         Drive::Traction,
     )? {
-        for &i in &ratios {
+        for &i in ratios {
             designs.push(traction_design(study, m, i)?);
         }
     }
@@ -347,7 +347,7 @@ pub fn screen(study: &Study, catalog: &Catalog) -> Result<Screening, SizingError
         }
     }
     let h = ctx(
-        hydraulic::size(&study.hydraulic.scenario),
+        hydraulic::size(study.hydraulic.reference_scenario()),
         "hydraulic RMS power, eq. (12)",
     )?;
     for m in candidates(

@@ -119,8 +119,8 @@ impl Inputs {
             fan_rating_cont_torque_nm: f.rating.map(|r| r.cont_torque_nm),
             fan_rating_corner_speed_rpm: f.rating.map(|r| rad_s_to_rpm(r.corner_speed_rad_s)),
             pump_speed_rpm: rad_s_to_rpm(study.hydraulic.pump_speed_rad_s),
-            hydraulic_period_s: study.hydraulic.scenario.period_s,
-            hydraulic_consumers: study.hydraulic.scenario.consumers.len(),
+            hydraulic_period_s: study.hydraulic.reference_scenario().period_s,
+            hydraulic_consumers: study.hydraulic.reference_scenario().consumers.len(),
         }
     }
 }

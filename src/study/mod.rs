@@ -62,6 +62,8 @@ pub enum StudyError {
 pub enum MotorSelection {
     /// Every catalog motor with the drive's role.
     ByRole,
+    /// Every catalog motor, whatever its role.
+    All,
     /// These ids, in this order.
     Ids(Vec<String>),
 }
@@ -125,17 +127,48 @@ pub struct FanStudy {
 pub struct HydraulicStudy {
     /// Rated speed of the main pump, rad/s.
     pub pump_speed_rad_s: f64,
-    /// The consumers over their common period.
-    pub scenario: HydraulicScenario,
+    /// The consumer scenarios (at least one); a design must pass every one. The first is the
+    /// reference scenario of the paper's calculation.
+    pub scenarios: Vec<HydraulicScenario>,
     /// Motors to consider.
     pub motors: MotorSelection,
+}
+
+impl HydraulicStudy {
+    /// The reference scenario (the first).
+    pub fn reference_scenario(&self) -> &HydraulicScenario {
+        &self.scenarios[0]
+    }
+}
+
+/// The working shift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shift {
+    /// Length of a shift, h.
+    pub hours: f64,
+    /// Hours of it in the zero-emission (battery-only) city part, h (≤ `hours`).
+    pub zero_emission_hours: f64,
+}
+
+/// The traction battery that stores the zero-emission energy.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Battery {
+    /// Pack-level specific energy, Wh/kg.
+    pub specific_energy_wh_per_kg: f64,
+    /// Usable depth of discharge, in (0, 1].
+    pub usable_depth_of_discharge: f64,
 }
 
 /// Sweep settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepSettings {
-    /// Gear-ratio step of the traction sweep.
-    pub gear_ratio_step: f64,
+    /// The gear ratios of the traction sweep (from `gear_ratios`, or the gearbox range with
+    /// `gear_ratio_step`), ascending.
+    pub gear_ratios: Vec<f64>,
+    /// Damper cycle periods to sweep, s.
+    pub fan_periods_s: Vec<f64>,
+    /// Fraction of the road profiles a traction design must pass.
+    pub required_seed_fraction: f64,
     /// Fan set-points to sweep, rad/s.
     pub fan_set_points_rad_s: Vec<f64>,
     /// Damper open fractions to sweep.
@@ -199,6 +232,10 @@ pub struct Study {
     pub sweep: SweepSettings,
     /// Time-domain simulation settings.
     pub simulation: SimulationSettings,
+    /// The working shift.
+    pub shift: Shift,
+    /// The battery.
+    pub battery: Battery,
 }
 
 impl Study {

@@ -40,6 +40,28 @@ pub struct StudyFile {
     /// Time-domain simulation settings.
     #[serde(default)]
     pub simulation: SimulationFile,
+    /// The working shift.
+    #[serde(default)]
+    pub shift: Option<ShiftFile>,
+    /// The battery that stores the zero-emission energy.
+    #[serde(default)]
+    pub battery: Option<BatteryFile>,
+}
+
+/// `[shift]`
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShiftFile {
+    pub hours: Num,
+    pub zero_emission_hours: Num,
+}
+
+/// `[battery]`
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatteryFile {
+    pub specific_energy_wh_per_kg: Num,
+    pub usable_depth_of_discharge: Num,
 }
 
 /// `[vehicle]`
@@ -90,10 +112,20 @@ pub struct RequirementsFile {
 pub struct DriveFile {
     /// Motor ids to consider; empty or absent: every catalog motor with this drive's role.
     #[serde(default)]
-    pub motors: Option<Spanned<Vec<String>>>,
+    pub motors: Option<Spanned<MotorsFile>>,
     /// The motor the paper (or the engineer) chose, for the reference calculations.
     #[serde(default)]
     pub reference_motor: Option<Spanned<String>>,
+}
+
+/// A drive's `motors`: the word `"all"` or `"role"`, or a list of catalog ids.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub enum MotorsFile {
+    /// `"all"` (every catalog motor) or `"role"` (every motor with the drive's role).
+    Keyword(String),
+    /// Catalog ids.
+    Ids(Vec<String>),
 }
 
 /// `[fan]`
@@ -118,7 +150,7 @@ pub struct FanFile {
     #[serde(default)]
     pub rating: Option<FanRatingFile>,
     #[serde(default)]
-    pub motors: Option<Spanned<Vec<String>>>,
+    pub motors: Option<Spanned<MotorsFile>>,
 }
 
 /// `[fan.geometry]`
@@ -167,12 +199,27 @@ pub struct FanRatingFile {
 pub struct HydraulicFile {
     /// Rated speed of the main hydraulic pump, at which the motor must deliver the power.
     pub pump_speed_rpm: Num,
-    /// Common period of the intermittent consumers.
+    /// Common period of the intermittent consumers (the single scenario; absent when
+    /// `[[hydraulic.scenarios]]` are given).
+    #[serde(default)]
+    pub period_s: Option<Num>,
+    #[serde(default)]
+    pub consumers: Vec<ConsumerFile>,
+    /// Several named scenarios instead of the single one.
+    #[serde(default)]
+    pub scenarios: Vec<ScenarioFile>,
+    #[serde(default)]
+    pub motors: Option<Spanned<MotorsFile>>,
+}
+
+/// One `[[hydraulic.scenarios]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    pub name: Spanned<String>,
     pub period_s: Num,
     #[serde(default)]
     pub consumers: Vec<ConsumerFile>,
-    #[serde(default)]
-    pub motors: Option<Spanned<Vec<String>>>,
 }
 
 /// One `[[hydraulic.consumers]]`: either `power_kw` (continuous) or `pulses` (intermittent).
@@ -202,6 +249,15 @@ pub struct SweepFile {
     /// Gear-ratio step of the traction sweep between `ratio_min` and `ratio_max`.
     #[serde(default)]
     pub gear_ratio_step: Option<Num>,
+    /// An explicit list of gear ratios instead of the range with a step.
+    #[serde(default)]
+    pub gear_ratios: Option<Spanned<Vec<f64>>>,
+    /// Damper cycle periods to sweep.
+    #[serde(default)]
+    pub fan_periods_s: Option<Spanned<Vec<f64>>>,
+    /// Fraction of the road profiles (seeds) a traction design must pass (default 1: all).
+    #[serde(default)]
+    pub required_seed_fraction: Option<Num>,
     /// Fan speed set-points to sweep.
     #[serde(default)]
     pub fan_set_points_rpm: Option<Spanned<Vec<f64>>>,

@@ -7,7 +7,7 @@ use toml::Spanned;
 
 use super::raw::{self, Num};
 use super::{
-    FanInertia, FanRating, FanStudy, HydraulicStudy, MotorSelection, RoadSource,
+    Battery, FanInertia, FanRating, FanStudy, HydraulicStudy, MotorSelection, RoadSource, Shift,
     SimulationSettings, Study, SweepSettings, TractionStudy,
 };
 use crate::fan::{FanDuty, FanGeometry, FanLoad, Ring};
@@ -135,23 +135,36 @@ impl<'a> Checker<'a> {
         self.push(n.span(), key, format!("{}", n.get_ref()), accepted);
     }
 
-    fn selection(&mut self, key: &str, ids: &Option<Spanned<Vec<String>>>) -> MotorSelection {
-        match ids {
-            None => MotorSelection::ByRole,
-            Some(list) if list.get_ref().is_empty() => MotorSelection::ByRole,
-            Some(list) => {
+    fn selection(&mut self, key: &str, m: &Option<Spanned<raw::MotorsFile>>) -> MotorSelection {
+        let Some(m) = m else {
+            return MotorSelection::ByRole;
+        };
+        match m.get_ref() {
+            raw::MotorsFile::Keyword(w) if w == "role" => MotorSelection::ByRole,
+            raw::MotorsFile::Keyword(w) if w == "all" => MotorSelection::All,
+            raw::MotorsFile::Keyword(w) => {
+                self.push(
+                    m.span(),
+                    key,
+                    format!("{w:?}"),
+                    "\"all\", \"role\" or a list of catalog motor ids".into(),
+                );
+                MotorSelection::ByRole
+            }
+            raw::MotorsFile::Ids(list) if list.is_empty() => MotorSelection::ByRole,
+            raw::MotorsFile::Ids(list) => {
                 let mut seen = std::collections::BTreeSet::new();
-                for id in list.get_ref() {
+                for id in list {
                     if id.trim().is_empty() || !seen.insert(id.as_str()) {
                         self.push(
-                            list.span(),
+                            m.span(),
                             key,
                             format!("{id:?}"),
                             "a list of distinct, non-empty catalog motor ids".into(),
                         );
                     }
                 }
-                MotorSelection::Ids(list.get_ref().clone())
+                MotorSelection::Ids(list.clone())
             }
         }
     }
@@ -291,7 +304,8 @@ pub(super) fn study(
 
     let fan = fan(&mut c, &file.fan);
     let hydraulic = hydraulic(&mut c, &file.hydraulic);
-    let sweep = sweep(&mut c, &file.sweep, &fan);
+    let sweep = sweep(&mut c, &file.sweep, &fan, traction.ratio_range);
+    let (shift, battery) = shift_and_battery(&mut c, &file.shift, &file.battery);
     let simulation = simulation(&mut c, &file.simulation, &requirements, &sweep, base_dir);
 
     if !c.problems.is_empty() {
@@ -310,7 +324,64 @@ pub(super) fn study(
         hydraulic,
         sweep,
         simulation,
+        shift,
+        battery,
     })
+}
+
+/// Defaults when the study has no `[shift]` / `[battery]` (documented in the README).
+const DEFAULT_SHIFT: Shift = Shift {
+    hours: 8.0,
+    zero_emission_hours: 4.0,
+};
+const DEFAULT_BATTERY: Battery = Battery {
+    specific_energy_wh_per_kg: 140.0,
+    usable_depth_of_discharge: 0.8,
+};
+
+fn shift_and_battery(
+    c: &mut Checker<'_>,
+    s: &Option<raw::ShiftFile>,
+    b: &Option<raw::BatteryFile>,
+) -> (Shift, Battery) {
+    let shift = match s {
+        None => DEFAULT_SHIFT,
+        Some(s) => {
+            let hours = c.num("shift.hours", &s.hours, Range::Between(0.01, 24.0));
+            let ze = c.num(
+                "shift.zero_emission_hours",
+                &s.zero_emission_hours,
+                Range::Between(0.0, 24.0),
+            );
+            if ze > hours {
+                c.relation(
+                    "shift.zero_emission_hours",
+                    &s.zero_emission_hours,
+                    format!("at most shift.hours = {hours}"),
+                );
+            }
+            Shift {
+                hours,
+                zero_emission_hours: ze,
+            }
+        }
+    };
+    let battery = match b {
+        None => DEFAULT_BATTERY,
+        Some(b) => Battery {
+            specific_energy_wh_per_kg: c.num(
+                "battery.specific_energy_wh_per_kg",
+                &b.specific_energy_wh_per_kg,
+                Range::Between(1.0, 2000.0),
+            ),
+            usable_depth_of_discharge: c.num(
+                "battery.usable_depth_of_discharge",
+                &b.usable_depth_of_discharge,
+                Range::PositiveFraction,
+            ),
+        },
+    };
+    (shift, battery)
 }
 
 fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
@@ -456,14 +527,19 @@ fn geometry(c: &mut Checker<'_>, g: &raw::GeometryFile) -> FanGeometry {
     }
 }
 
-fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
-    let period_s = c.num("hydraulic.period_s", &h.period_s, Range::Positive);
-    let consumers = h
-        .consumers
+fn scenario(
+    c: &mut Checker<'_>,
+    prefix: &str,
+    name: &str,
+    period: &Num,
+    consumers: &[raw::ConsumerFile],
+) -> HydraulicScenario {
+    let period_s = c.num(&format!("{prefix}.period_s"), period, Range::Positive);
+    let consumers = consumers
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            let key = format!("hydraulic.consumers[{i}]");
+            let key = format!("{prefix}.consumers[{i}]");
             if f.name.get_ref().trim().is_empty() {
                 c.push(
                     f.name.span(),
@@ -491,7 +567,7 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
                                     &format!("{pk}.duration_s"),
                                     &p.duration_s,
                                     format!(
-                                        "start_s + duration_s <= hydraulic.period_s = {period_s}"
+                                        "start_s + duration_s <= {prefix}.period_s = {period_s}"
                                     ),
                                 );
                             }
@@ -524,7 +600,7 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
         })
         .collect();
     let scenario = HydraulicScenario {
-        name: "study".into(),
+        name: name.to_string(),
         period_s,
         consumers,
     };
@@ -533,11 +609,46 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
         && let Err(e) = scenario.validate()
     {
         c.push(
-            h.period_s.span(),
-            "hydraulic.consumers",
+            period.span(),
+            &format!("{prefix}.consumers"),
             String::new(),
             format!("inconsistent consumer set: {e}"),
         );
+    }
+    scenario
+}
+
+fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
+    let mut scenarios = Vec::new();
+    match (&h.period_s, h.scenarios.is_empty()) {
+        (Some(period), true) => {
+            scenarios.push(scenario(c, "hydraulic", "default", period, &h.consumers));
+        }
+        (None, false) if h.consumers.is_empty() => {
+            let mut names = std::collections::BTreeSet::new();
+            for (k, f) in h.scenarios.iter().enumerate() {
+                let prefix = format!("hydraulic.scenarios[{k}]");
+                let name = f.name.get_ref().trim();
+                if name.is_empty() || !names.insert(name.to_string()) {
+                    c.push(
+                        f.name.span(),
+                        &format!("{prefix}.name"),
+                        format!("{:?}", f.name.get_ref()),
+                        "a non-empty scenario name, distinct from the others".into(),
+                    );
+                }
+                scenarios.push(scenario(c, &prefix, name, &f.period_s, &f.consumers));
+            }
+        }
+        _ => {
+            c.relation(
+                "hydraulic.pump_speed_rpm",
+                &h.pump_speed_rpm,
+                "[hydraulic] to give either period_s with [[hydraulic.consumers]] (one scenario) \
+                 or [[hydraulic.scenarios]], not both and not neither"
+                    .into(),
+            );
+        }
     }
     HydraulicStudy {
         pump_speed_rad_s: rpm_to_rad_s(c.num(
@@ -545,7 +656,7 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
             &h.pump_speed_rpm,
             Range::Positive,
         )),
-        scenario,
+        scenarios,
         motors: c.selection("hydraulic.motors", &h.motors),
     }
 }
@@ -567,7 +678,12 @@ fn list(c: &mut Checker<'_>, key: &str, l: &Spanned<Vec<f64>>, range: Range) -> 
     l.get_ref().clone()
 }
 
-fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettings {
+fn sweep(
+    c: &mut Checker<'_>,
+    s: &raw::SweepFile,
+    fan: &FanStudy,
+    ratio_range: (f64, f64),
+) -> SweepSettings {
     let road_profiles = match &s.road_profiles {
         Some(n) if (1..=100_000).contains(n.get_ref()) => *n.get_ref() as u32,
         Some(n) => {
@@ -594,13 +710,44 @@ fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettin
         }
         None => 0,
     };
+    let step = c.opt(
+        "sweep.gear_ratio_step",
+        &s.gear_ratio_step,
+        Range::Positive,
+        0.5,
+    );
+    let gear_ratios = match (&s.gear_ratios, &s.gear_ratio_step) {
+        (Some(l), None) => {
+            let mut v = list(c, "sweep.gear_ratios", l, Range::Between(0.05, 1000.0));
+            v.sort_by(f64::total_cmp);
+            v.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * a.abs().max(1.0));
+            v
+        }
+        (Some(l), Some(_)) => {
+            c.push(
+                l.span(),
+                "sweep.gear_ratios",
+                String::new(),
+                "either sweep.gear_ratios or sweep.gear_ratio_step, not both".into(),
+            );
+            Vec::new()
+        }
+        (None, _) if step.is_finite() => {
+            crate::screen::ratio_grid(ratio_range.0, ratio_range.1, step)
+        }
+        (None, _) => Vec::new(),
+    };
+    let required_seed_fraction = match &s.required_seed_fraction {
+        Some(n) => c.num("sweep.required_seed_fraction", n, Range::PositiveFraction),
+        None => 1.0,
+    };
     SweepSettings {
-        gear_ratio_step: c.opt(
-            "sweep.gear_ratio_step",
-            &s.gear_ratio_step,
-            Range::Positive,
-            0.5,
-        ),
+        gear_ratios,
+        fan_periods_s: match &s.fan_periods_s {
+            Some(l) => list(c, "sweep.fan_periods_s", l, Range::Positive),
+            None => vec![fan.duty.period_s],
+        },
+        required_seed_fraction,
         fan_set_points_rad_s: match &s.fan_set_points_rpm {
             Some(l) => list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
                 .into_iter()
