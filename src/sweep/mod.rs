@@ -2,5 +2,7 @@
 //! parallel runner that streams results in design order, and the drive-set optimisation.
 
 pub mod runner;
+pub mod space;
 
 pub use runner::{Progress, run_blocks};
+pub use space::{DesignSpace, DesignSpec, Drive};
