@@ -19,7 +19,8 @@
 //! - [`reference`]: the paper's sizing of each drive for a study;
 //! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
 //! - [`run`]: the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
-//! - [`optim`]: adapters over the solver crates (argmin, clarabel).
+//! - [`optim`]: adapters over the solver crates (argmin, clarabel);
+//! - [`plots`]: SVG figures (Figs. 1–9 and the design plots); [`report`]: the HTML report page.
 //!
 //! The library never prints; the `motorsizer` binary does.
 
@@ -35,7 +36,9 @@ pub mod optim;
 pub mod output;
 pub mod paper;
 mod physics_error;
+pub mod plots;
 pub mod reference;
+pub mod report;
 pub mod run;
 pub mod screen;
 pub mod sim;
