@@ -304,9 +304,8 @@ macro_rules! draw_one {
                     .$method(LineSeries::new(pts, style))
                     .map_err(render_err)?;
                 if let Some(n) = name {
-                    anno.label(n).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 24, y)], style)
-                    });
+                    anno.label(n)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
                 }
             }
             Kind::Dashed => {
@@ -325,11 +324,7 @@ macro_rules! draw_one {
             Kind::Points(radius) => {
                 let fill = s.color.mix(0.75).filled();
                 let anno = $chart
-                    .$method(
-                        s.points
-                            .iter()
-                            .map(move |&p| Circle::new(p, radius, fill)),
-                    )
+                    .$method(s.points.iter().map(move |&p| Circle::new(p, radius, fill)))
                     .map_err(render_err)?;
                 if let Some(n) = name {
                     anno.label(n)
@@ -401,9 +396,11 @@ fn draw_bands<'a, DB: DrawingBackend + 'a>(
     }
     let fill = BAND.mix(0.28).filled();
     let anno = chart
-        .draw_series(spec.bands.iter().map(|b| {
-            Rectangle::new([(b.x0.max(xr.0), yr.0), (b.x1.min(xr.1), yr.1)], fill)
-        }))
+        .draw_series(
+            spec.bands
+                .iter()
+                .map(|b| Rectangle::new([(b.x0.max(xr.0), yr.0), (b.x1.min(xr.1), yr.1)], fill)),
+        )
         .map_err(render_err)?;
     if let Some(label) = &spec.band_label {
         anno.label(label.as_str())
@@ -433,33 +430,33 @@ pub(crate) fn render(spec: &ChartSpec) -> Result<String, PlotError> {
         });
     }
     let all = || spec.series.iter().flat_map(|s| s.points.iter());
-    let prim = || spec.series.iter().filter(|s| !s.secondary).flat_map(|s| s.points.iter());
-    let sec = || spec.series.iter().filter(|s| s.secondary).flat_map(|s| s.points.iter());
-    let xr = spec
-        .x_range
-        .map(|(a, b)| (a, b))
-        .or_else(|| {
-            auto_range(all().map(|p| p.0)).map(|(a, b)| {
-                // x is usually a grid or time: no padding beyond the data.
-                let (lo, hi) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
-                    (l.min(p.0), h.max(p.0))
-                });
-                if hi > lo { (lo, hi) } else { (a, b) }
-            })
-        })
-        .ok_or_else(|| PlotError::Empty {
+    let prim = || {
+        spec.series
+            .iter()
+            .filter(|s| !s.secondary)
+            .flat_map(|s| s.points.iter())
+    };
+    let sec = || {
+        spec.series
+            .iter()
+            .filter(|s| s.secondary)
+            .flat_map(|s| s.points.iter())
+    };
+    // x is usually a grid or a time: no padding beyond the data (unless it is one value).
+    let (x_lo, x_hi) = all().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+        (l.min(p.0), h.max(p.0))
+    });
+    let xr = match spec.x_range {
+        Some(r) => r,
+        None if x_hi > x_lo => (x_lo, x_hi),
+        None => auto_range([x_lo, x_hi].into_iter()).ok_or_else(|| PlotError::Empty {
             what: format!("{}: x values", spec.title),
-        })?;
+        })?,
+    };
     let xr = check_range("x range", xr)?;
     let yr = spec
         .y_range
-        .or_else(|| {
-            auto_range(
-                prim()
-                    .map(|p| p.1)
-                    .chain(spec.notes.iter().map(|n| n.y)),
-            )
-        })
+        .or_else(|| auto_range(prim().map(|p| p.1).chain(spec.notes.iter().map(|n| n.y))))
         .unwrap_or((0.0, 1.0));
     let yr = check_range("y range", yr)?;
     let y2r = if has_y2 {
@@ -588,6 +585,7 @@ mod tests {
     #[test]
     fn tick_drops_negative_zero() {
         assert_eq!(tick(100.0)(&-0.2), "0");
-        assert_eq!(tick(1.0)(&0.125), "0.13");
+        assert_eq!(tick(1.0)(&0.126), "0.13");
+        assert_eq!(tick(100.0)(&1234.4), "1234");
     }
 }

@@ -3,9 +3,9 @@
 
 use plotters::prelude::SeriesLabelPosition;
 
-use super::chart::{ChartSpec, Place, Kind, Note, Series, check_points, check_value, render};
-use super::style::{CONTEXT, LIMIT, MAX_SCATTER_POINTS, palette};
 use super::PlotError;
+use super::chart::{ChartSpec, Kind, Note, Place, Series, check_points, check_value, render};
+use super::style::{CONTEXT, LIMIT, MAX_SCATTER_POINTS, palette};
 use crate::envelope::Envelope;
 use crate::units::rad_s_to_rpm;
 
@@ -50,18 +50,23 @@ pub fn pareto_svg(
     };
     spec.series.push(all);
     if !front_pts.is_empty() {
-        spec.series.push(Series::line("Pareto front", front_pts.clone(), palette(1)));
+        spec.series
+            .push(Series::line("Pareto front", front_pts.clone(), palette(1)));
         spec.series.push(Series {
             name: None,
             ..Series::points("", front_pts, palette(1), 4)
         });
     }
-    let (x0, x1) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
-    let (y0, y1) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.1), b.max(p.1))
-    });
+    let (x0, x1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+    let (y0, y1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
+        });
     let (dx, dy) = ((x1 - x0).max(1e-9), (y1 - y0).max(1e-9));
     spec.x_range = Some((x0 - 0.04 * dx, x1 + 0.04 * dx));
     spec.y_range = Some((y0 - 0.06 * dy, y1 + 0.25 * dy));
@@ -134,7 +139,10 @@ pub fn envelope_points_svg(data: &EnvelopePoints) -> Result<String, PlotError> {
     }
     check_points("operating points", &data.points)?;
     let mut spec = ChartSpec::new(
-        &format!("{} — {}: operating points on the envelope", data.drive, data.motor),
+        &format!(
+            "{} — {}: operating points on the envelope",
+            data.drive, data.motor
+        ),
         "motor speed [min⁻¹]",
         "motor torque [N·m]",
     );
@@ -175,9 +183,11 @@ pub fn winding_temperature_svg(
 ) -> Result<String, PlotError> {
     check_points("winding temperature", points)?;
     check_value("winding temperature limit", limit_c)?;
-    let (t0, t1) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    });
+    let (t0, t1) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
     let peak = points.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
     let mut spec = ChartSpec::new(
         &format!("Winding temperature — {motor}"),
@@ -189,9 +199,16 @@ pub fn winding_temperature_svg(
         limit_c - peak
     ));
     spec.legend = SeriesLabelPosition::LowerRight;
-    spec.series
-        .push(Series::line("winding temperature", points.to_vec(), palette(1)));
-    let (a, b) = if t1 > t0 { (t0, t1) } else { (t0 - 0.5, t0 + 0.5) };
+    spec.series.push(Series::line(
+        "winding temperature",
+        points.to_vec(),
+        palette(1),
+    ));
+    let (a, b) = if t1 > t0 {
+        (t0, t1)
+    } else {
+        (t0 - 0.5, t0 + 0.5)
+    };
     spec.series.push(Series::dashed(
         &format!("limit {limit_c:.0} °C"),
         vec![(a, limit_c), (b, limit_c)],

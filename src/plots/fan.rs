@@ -67,10 +67,18 @@ impl FanCurveModel {
             return Err(bad("rated_power_w", rated_power_w, "a finite number > 0"));
         }
         if !(rated_speed_rpm.is_finite() && rated_speed_rpm > 0.0) {
-            return Err(bad("rated_speed_rpm", rated_speed_rpm, "a finite number > 0"));
+            return Err(bad(
+                "rated_speed_rpm",
+                rated_speed_rpm,
+                "a finite number > 0",
+            ));
         }
         if !(damped_fraction.is_finite() && damped_fraction > 0.0 && damped_fraction <= 1.0) {
-            return Err(bad("damped_fraction", damped_fraction, "a fraction in (0, 1]"));
+            return Err(bad(
+                "damped_fraction",
+                damped_fraction,
+                "a fraction in (0, 1]",
+            ));
         }
         let dp0 = ILLUSTRATIVE_SHUTOFF_PA;
         let eta = ILLUSTRATIVE_FAN_EFFICIENCY;
@@ -188,8 +196,8 @@ pub fn fan_characteristics_svg(
             palette(i),
         ));
     }
-    let dp_top = model.shutoff_pressure_pa
-        * (speeds[speeds.len() - 1] / model.rated_speed_rpm).powi(2);
+    let dp_top =
+        model.shutoff_pressure_pa * (speeds[speeds.len() - 1] / model.rated_speed_rpm).powi(2);
     for (name, r) in [
         ("system Δp_s(Q), damper open", model.r_open),
         ("system Δp_s(Q), damped", model.r_damped),
@@ -242,11 +250,13 @@ pub fn fan_torque_curves_svg(
     );
     spec.subtitle = Some("Fan load torque M_t = k·ω² (eq. 4–5), undamped k₁ and damped k₂, with the motor's characteristic".into());
     for (i, c) in load.iter().enumerate() {
-        spec.series.push(Series::line(&c.name, c.points.clone(), palette(i)));
+        spec.series
+            .push(Series::line(&c.name, c.points.clone(), palette(i)));
     }
     for (i, c) in motor.iter().enumerate() {
         let color = if i == 0 { palette(7) } else { LIMIT };
-        spec.series.push(Series::dashed(&c.name, c.points.clone(), color));
+        spec.series
+            .push(Series::dashed(&c.name, c.points.clone(), color));
     }
     let y_max = load
         .iter()
@@ -280,7 +290,10 @@ fn damper_bands(rows: &[FanTraceRow]) -> Vec<Band> {
         match (r.damper_open == 1, start) {
             (true, None) => start = Some(r.time_s),
             (false, Some(s)) => {
-                out.push(Band { x0: s, x1: r.time_s });
+                out.push(Band {
+                    x0: s,
+                    x1: r.time_s,
+                });
                 start = None;
             }
             _ => {}
@@ -318,8 +331,11 @@ pub fn fan_speed_response_svg(rows: &[FanTraceRow]) -> Result<String, PlotError>
     spec.legend = SeriesLabelPosition::LowerRight;
     spec.bands = damper_bands(rows);
     spec.band_label = Some("damper open (k₁)".into());
-    spec.series
-        .push(Series::line("motor speed", column(rows, |r| r.motor_speed_rpm), palette(0)));
+    spec.series.push(Series::line(
+        "motor speed",
+        column(rows, |r| r.motor_speed_rpm),
+        palette(0),
+    ));
     spec.series.push(Series::dashed(
         "speed reference",
         column(rows, |r| r.speed_ref_rpm),
@@ -337,14 +353,19 @@ pub fn fan_torque_response_svg(rows: &[FanTraceRow]) -> Result<String, PlotError
     spec.legend = SeriesLabelPosition::UpperRight;
     spec.bands = damper_bands(rows);
     spec.band_label = Some("damper open (k₁)".into());
+    spec.series.push(
+        Series::line(
+            "load torque k·ω²",
+            column(rows, |r| r.load_torque_nm),
+            palette(5),
+        )
+        .width(5),
+    );
     spec.series.push(Series::line(
-        "load torque k·ω²",
-        column(rows, |r| r.load_torque_nm),
-        palette(5),
-    )
-    .width(5));
-    spec.series
-        .push(Series::line("motor torque", column(rows, |r| r.torque_nm), palette(0)));
+        "motor torque",
+        column(rows, |r| r.torque_nm),
+        palette(0),
+    ));
     spec.series.push(
         Series::dashed(
             "torque command",
@@ -385,7 +406,10 @@ mod tests {
         let p_open = m.shaft_power_w(m.r_open, 3500.0);
         let p_damped = m.shaft_power_w(m.r_damped, 3500.0);
         assert!((p_open - 14_500.0).abs() < 1e-6 * 14_500.0, "{p_open}");
-        assert!((p_damped - 0.7 * 14_500.0).abs() < 1e-6 * 14_500.0, "{p_damped}");
+        assert!(
+            (p_damped - 0.7 * 14_500.0).abs() < 1e-6 * 14_500.0,
+            "{p_damped}"
+        );
         // P ∝ n³ on a fixed system curve: the k of eq. (5).
         let k1 = crate::fan::FanLoad::from_rated(14_500.0, rpm_to_rad_s(3500.0), 0.7)
             .unwrap()

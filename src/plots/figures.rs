@@ -10,8 +10,7 @@ use super::fan::{
 };
 use super::hydraulic::{HydraulicPowers, hydraulic_powers_svg};
 use super::traction::{
-    TractionTrace, gradeability_svg, required_torque_svg, traction_speed_svg,
-    traction_torque_svg,
+    TractionTrace, gradeability_svg, required_torque_svg, traction_speed_svg, traction_torque_svg,
 };
 use super::{Curve, Mark, PlotError, TorqueRatings};
 use crate::catalog::Motor;
@@ -79,10 +78,7 @@ pub fn fig1(
             .collect();
     let mut marks = Vec::new();
     if let Some(m) = motor {
-        for (what, t) in [
-            ("continuous", m.cont_torque_nm),
-            ("peak", m.peak_torque_nm),
-        ] {
+        for (what, t) in [("continuous", m.cont_torque_nm), ("peak", m.peak_torque_nm)] {
             // A torque beyond every grade is not drawable; skip its mark.
             if let Ok(g) = traction::gradeability_pct(vehicle, gearbox, t, v)
                 && g.is_finite()
@@ -153,7 +149,10 @@ pub fn fig2(
     .map(|c| {
         Curve::new(
             format!("{:.0} % grade", c.grade_pct),
-            c.points.iter().map(|p| (p.speed_kmh, p.torque_nm)).collect(),
+            c.points
+                .iter()
+                .map(|p| (p.speed_kmh, p.torque_nm))
+                .collect(),
         )
     })
     .collect();
@@ -161,7 +160,12 @@ pub fn fig2(
         Some(m) => vec![
             Curve::new(
                 format!("{} continuous", m.model),
-                envelope_vs_vehicle_speed(&m.continuous_envelope(), vehicle, gearbox, max_speed_kmh),
+                envelope_vs_vehicle_speed(
+                    &m.continuous_envelope(),
+                    vehicle,
+                    gearbox,
+                    max_speed_kmh,
+                ),
             ),
             Curve::new(
                 format!("{} peak", m.model),
@@ -175,10 +179,7 @@ pub fn fig2(
 }
 
 /// Figs. 3 and 4 from a traction mission trace, with the motor's ratings on Fig. 4.
-pub fn fig3_4(
-    trace: &TractionTrace,
-    motor: Option<&Motor>,
-) -> Result<(Figure, Figure), PlotError> {
+pub fn fig3_4(trace: &TractionTrace, motor: Option<&Motor>) -> Result<(Figure, Figure), PlotError> {
     let r = motor.map(ratings);
     Ok((
         Figure::new(
@@ -206,9 +207,11 @@ pub fn fig5_6(
     load.validate().map_err(data_err("fig5"))?;
     let w_r = rpm_to_rad_s(rated_speed_rpm);
     let power_w = load.k_open * w_r.powi(3);
-    let model =
-        FanCurveModel::illustrative(power_w, rated_speed_rpm, load.k_damped / load.k_open)?;
-    let speeds: Vec<f64> = [0.7, 0.85, 1.0].iter().map(|f| f * rated_speed_rpm).collect();
+    let model = FanCurveModel::illustrative(power_w, rated_speed_rpm, load.k_damped / load.k_open)?;
+    let speeds: Vec<f64> = [0.7, 0.85, 1.0]
+        .iter()
+        .map(|f| f * rated_speed_rpm)
+        .collect();
     let fig5 = fan_characteristics_svg(&model, &speeds)?;
 
     let max_rpm = motor.map_or(1.2 * rated_speed_rpm, |m| {
@@ -269,8 +272,16 @@ pub fn fig7_8(run: &FanRun) -> Result<(Figure, Figure), PlotError> {
         reason: "it has no trace (run it with FanRunOptions { keep_trace: true, .. })".into(),
     })?;
     Ok((
-        Figure::new("fig7", "Fig. 7 — Speed response", fan_speed_response_svg(rows)?),
-        Figure::new("fig8", "Fig. 8 — Torque response", fan_torque_response_svg(rows)?),
+        Figure::new(
+            "fig7",
+            "Fig. 7 — Speed response",
+            fan_speed_response_svg(rows)?,
+        ),
+        Figure::new(
+            "fig8",
+            "Fig. 8 — Torque response",
+            fan_torque_response_svg(rows)?,
+        ),
     ))
 }
 
@@ -343,7 +354,10 @@ pub fn pareto(
 pub fn operating_points(id: &str, data: &EnvelopePoints) -> Result<Figure, PlotError> {
     Ok(Figure::new(
         id,
-        &format!("{} — {}: operating points", data.drive, data.motor),
+        &format!(
+            "{} — {}: operating points on the envelope",
+            data.drive, data.motor
+        ),
         envelope_points_svg(data)?,
     ))
 }

@@ -63,7 +63,8 @@ pub fn hydraulic_powers_svg(data: &HydraulicPowers) -> Result<String, PlotError>
     if let Some((name, segs)) = &data.total {
         let pts = steps_kw(name, segs)?;
         y_max = pts.iter().map(|p| p.1).fold(y_max, f64::max);
-        spec.series.push(Series::line(name, pts, palette(7)).width(3));
+        spec.series
+            .push(Series::line(name, pts, palette(7)).width(3));
     }
     if let Some((a, b)) = data.window_s {
         spec.x_range = Some((a, b));

@@ -36,8 +36,7 @@ pub use fan::{
 pub use figures::Figure;
 pub use hydraulic::{HydraulicPowers, hydraulic_powers_svg};
 pub use traction::{
-    TractionTrace, gradeability_svg, required_torque_svg, traction_speed_svg,
-    traction_torque_svg,
+    TractionTrace, gradeability_svg, required_torque_svg, traction_speed_svg, traction_torque_svg,
 };
 
 /// Why a figure could not be drawn or written.

@@ -49,7 +49,11 @@ impl TractionTrace {
     }
 
     fn column(&self, ys: &[f64]) -> Vec<(f64, f64)> {
-        self.time_s.iter().copied().zip(ys.iter().copied()).collect()
+        self.time_s
+            .iter()
+            .copied()
+            .zip(ys.iter().copied())
+            .collect()
     }
 }
 
@@ -76,7 +80,10 @@ fn rating_lines(
     check_value("continuous torque", ratings.cont_torque_nm)?;
     check_value("peak torque", ratings.peak_torque_nm)?;
     spec.series.push(Series::dashed(
-        &format!("{} continuous {:.0} N·m", ratings.motor, ratings.cont_torque_nm),
+        &format!(
+            "{} continuous {:.0} N·m",
+            ratings.motor, ratings.cont_torque_nm
+        ),
         vec![(x0, ratings.cont_torque_nm), (x1, ratings.cont_torque_nm)],
         palette(2),
     ));
@@ -89,9 +96,11 @@ fn rating_lines(
 }
 
 fn x_span(points: &[(f64, f64)]) -> (f64, f64) {
-    points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-        (a.min(p.0), b.max(p.0))
-    })
+    points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        })
 }
 
 /// Fig. 1 — sweeper gradeability: required motor torque against road grade at constant speed,
@@ -202,7 +211,8 @@ pub fn traction_speed_svg(trace: &TractionTrace) -> Result<String, PlotError> {
         "time [s]",
         "vehicle speed [km/h]",
     );
-    spec.subtitle = Some("Random road-grade mission (Table 2): speed reference, speed and grade".into());
+    spec.subtitle =
+        Some("Random road-grade mission (Table 2): speed reference, speed and grade".into());
     spec.y2_label = Some("road grade [%]".into());
     spec.legend = SeriesLabelPosition::LowerRight;
     spec.series.push(
@@ -262,10 +272,13 @@ pub fn traction_torque_svg(
             .width(1)
             .on_secondary(),
     );
-    spec.series.push(
-        Series::line("motor torque", trace.column(&trace.torque_nm), palette(0)).width(1),
-    );
-    let t_end = trace.time_s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    spec.series
+        .push(Series::line("motor torque", trace.column(&trace.torque_nm), palette(0)).width(1));
+    let t_end = trace
+        .time_s
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
     let t_start = trace.time_s.iter().copied().fold(f64::INFINITY, f64::min);
     if let Some(m) = motor {
         rating_lines(&mut spec, m, t_start, t_end)?;

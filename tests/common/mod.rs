@@ -20,7 +20,10 @@ pub fn catalog() -> Catalog {
 }
 
 pub fn motor(id: &str) -> Motor {
-    catalog().get(id).unwrap_or_else(|| panic!("{id} in the catalog")).clone()
+    catalog()
+        .get(id)
+        .unwrap_or_else(|| panic!("{id} in the catalog"))
+        .clone()
 }
 
 /// A traction trace over the default random road (Table 2), sampled every `step_s`, with a
@@ -77,7 +80,9 @@ pub fn pareto_sets() -> (Vec<(f64, f64)>, Vec<usize>) {
     let mut pts = Vec::new();
     let mut state: u64 = 12345;
     let mut rnd = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     for _ in 0..400 {
@@ -102,9 +107,7 @@ pub fn all_figures() -> Vec<Figure> {
     let traction_motor = motor("emrax-268-mv-cc");
     let fan_motor = motor("emrax-208-mv-lc");
     let mut out = Vec::new();
-    out.push(
-        figures::fig1(&s.vehicle, &s.gearbox, Some(&traction_motor), 5.0).expect("fig1"),
-    );
+    out.push(figures::fig1(&s.vehicle, &s.gearbox, Some(&traction_motor), 5.0).expect("fig1"));
     out.push(
         figures::fig2(
             &s.vehicle,
@@ -144,7 +147,10 @@ pub fn design_figures() -> Vec<Figure> {
     let ops: Vec<(f64, f64)> = (0..20_000)
         .map(|i| {
             let t = i as f64 * 0.18;
-            (420.0 + 30.0 * (t * 0.3).sin(), 120.0 + 100.0 * (t * 0.01).sin().abs())
+            (
+                420.0 + 30.0 * (t * 0.3).sin(),
+                120.0 + 100.0 * (t * 0.01).sin().abs(),
+            )
         })
         .collect();
     let temps: Vec<(f64, f64)> = (0..=460)
@@ -157,7 +163,10 @@ pub fn design_figures() -> Vec<Figure> {
         figures::pareto(
             &pts,
             &front,
-            &[(min_mass, "min mass".into()), (min_energy, "min energy".into())],
+            &[
+                (min_mass, "min mass".into()),
+                (min_energy, "min energy".into()),
+            ],
         )
         .expect("pareto"),
         figures::operating_points(
@@ -174,4 +183,128 @@ pub fn design_figures() -> Vec<Figure> {
         figures::winding_temperature("temperature-traction", &m.model, &temps, 150.0)
             .expect("temperature"),
     ]
+}
+
+/// A report with the figures above, a synthetic Pareto front and hand-made tables, including
+/// text that must be escaped.
+pub fn sample_report() -> motorsizer::report::Report {
+    use motorsizer::report::{CheckRow, DriveChecks, PaperRow, Report, Table};
+    let s = study();
+    let mut design = design_figures();
+    let pareto = design.remove(0);
+    let mut figs = all_figures();
+    figs.extend(design);
+    Report {
+        title: s.name.clone(),
+        description: s.description.clone(),
+        inputs: vec![
+            ("vehicle mass".into(), format!("{} kg", s.vehicle.mass_kg)),
+            (
+                "rolling resistance c_rr".into(),
+                format!("{}", s.vehicle.c_rr),
+            ),
+            ("gearbox ratio i_gbx".into(), format!("{}", s.gearbox.ratio)),
+            ("catalog".into(), s.catalog_path.display().to_string()),
+            (
+                "note <escaped> & \"quoted\"".into(),
+                "<script>alert(1)</script>".into(),
+            ),
+        ],
+        best_sets: Table {
+            headers: vec![
+                "rank".into(),
+                "traction".into(),
+                "fan".into(),
+                "hydraulic".into(),
+                "mass [kg]".into(),
+                "energy [kWh]".into(),
+            ],
+            rows: vec![
+                vec![
+                    "1".into(),
+                    "EMRAX 268 MV CC".into(),
+                    "EMRAX 208 MV LC".into(),
+                    "Rotex REX30".into(),
+                    "34.9".into(),
+                    "7.12".into(),
+                ],
+                vec![
+                    "2".into(),
+                    "EMRAX 348 MV LC".into(),
+                    "EMRAX 188 MV LC".into(),
+                    "Rotex REX30".into(),
+                    "54.5".into(),
+                    "6.98".into(),
+                ],
+            ],
+        },
+        pareto: Some(pareto),
+        checks: vec![
+            DriveChecks {
+                drive: "traction".into(),
+                motor: "EMRAX 268 MV CC".into(),
+                rows: vec![
+                    CheckRow {
+                        check: "continuous grade at 5 km/h".into(),
+                        required: "15.0 %".into(),
+                        available: "15.7 %".into(),
+                        margin: "+0.7 %-pt".into(),
+                        passed: true,
+                    },
+                    CheckRow {
+                        check: "peak grade at 5 km/h".into(),
+                        required: "30.0 %".into(),
+                        available: "34.4 %".into(),
+                        margin: "+4.4 %-pt".into(),
+                        passed: true,
+                    },
+                ],
+            },
+            DriveChecks {
+                drive: "fan".into(),
+                motor: "EMRAX 208 MV LC".into(),
+                rows: vec![
+                    CheckRow {
+                        check: "RMS torque ≤ continuous torque".into(),
+                        required: "27.9 N·m".into(),
+                        available: "68 N·m".into(),
+                        margin: "+144 %".into(),
+                        passed: true,
+                    },
+                    CheckRow {
+                        check: "winding temperature ≤ limit".into(),
+                        required: "≤ 120 °C".into(),
+                        available: "126 °C".into(),
+                        margin: "−6 K".into(),
+                        passed: false,
+                    },
+                ],
+            },
+        ],
+        figures: figs,
+        paper: Some(vec![
+            PaperRow {
+                key: "k₁ [N·m·s²/rad²]".into(),
+                paper: "2.94·10⁻⁴".into(),
+                computed: "2.94·10⁻⁴".into(),
+                difference: "0.0 %".into(),
+                agrees: true,
+            },
+            PaperRow {
+                key: "P_RMS,I [kW]".into(),
+                paper: "0.63".into(),
+                computed: "0.63".into(),
+                difference: "0.00".into(),
+                agrees: true,
+            },
+            PaperRow {
+                key: "n_MAX [min⁻¹]".into(),
+                paper: "3424".into(),
+                computed: "3391".into(),
+                difference: "−1.0 %".into(),
+                agrees: false,
+            },
+        ]),
+        footer: "motorsizer test report".into(),
+    }
 }
