@@ -198,7 +198,6 @@ pub fn winding_temperature_svg(
         "Periodic steady state: peak {peak:.1} °C, limit {limit_c:.0} °C, margin {:.1} K",
         limit_c - peak
     ));
-    spec.legend = SeriesLabelPosition::LowerRight;
     spec.series.push(Series::line(
         "winding temperature",
         points.to_vec(),
@@ -216,7 +215,9 @@ pub fn winding_temperature_svg(
     ));
     let lo = points.iter().map(|p| p.1).fold(limit_c, f64::min);
     let span = (limit_c.max(peak) - lo).max(1.0);
-    spec.y_range = Some((lo - 0.1 * span, limit_c.max(peak) + 0.12 * span));
+    // Headroom above the limit for the legend.
+    spec.legend = SeriesLabelPosition::UpperRight;
+    spec.y_range = Some((lo - 0.1 * span, limit_c.max(peak) + 0.4 * span));
     spec.x_range = Some((a, b));
     render(&spec)
 }

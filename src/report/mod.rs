@@ -417,6 +417,62 @@ mod tests {
     }
 
     #[test]
+    fn html_escapes_every_string_and_refuses_bad_svg() {
+        let evil = "<img src=x onerror=alert(1)> & \"'";
+        let r = Report {
+            title: evil.into(),
+            description: evil.into(),
+            inputs: vec![(evil.into(), evil.into())],
+            best_sets: Table {
+                headers: vec![evil.into()],
+                rows: vec![vec![evil.into(), evil.into()]],
+            },
+            pareto: None,
+            checks: vec![DriveChecks {
+                drive: evil.into(),
+                motor: evil.into(),
+                rows: vec![CheckRow {
+                    check: evil.into(),
+                    required: evil.into(),
+                    available: evil.into(),
+                    margin: evil.into(),
+                    passed: false,
+                }],
+            }],
+            figures: vec![
+                Figure {
+                    id: "ok".into(),
+                    title: evil.into(),
+                    svg: "<svg width=\"10\" height=\"10\"></svg>".into(),
+                },
+                Figure {
+                    id: "bad\"id".into(),
+                    title: "bad".into(),
+                    svg: "<svg><script>alert(1)</script></svg>".into(),
+                },
+            ],
+            paper: Some(vec![PaperRow {
+                key: evil.into(),
+                paper: evil.into(),
+                computed: evil.into(),
+                difference: evil.into(),
+                agrees: true,
+            }]),
+            footer: evil.into(),
+        };
+        let page = html(&r);
+        assert!(!page.contains("<img"), "unescaped text");
+        assert!(!page.contains("<script"), "script embedded");
+        let escaped = "&lt;img src=x onerror=alert(1)&gt; &amp; &quot;&#39;";
+        // title ×2, description, input key and value, header, 2 cells, drive, motor, check
+        // row ×4, figure title, paper row ×4, footer.
+        assert_eq!(page.matches(escaped).count(), 20);
+        assert!(page.contains("<svg width=\"10\" height=\"10\"></svg>"));
+        assert!(page.contains("id=\"fig-bad-id\""));
+        assert!(page.contains("could not be embedded"));
+    }
+
+    #[test]
     fn anchors_are_safe() {
         assert_eq!(anchor("fig 1\"><x"), "fig-1---x");
         assert_eq!(anchor(""), "figure");
