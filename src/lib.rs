@@ -22,7 +22,8 @@
 //! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
 //! - [`sweep`]: the parallel design sweeps;
 //! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
-//! - [`optim`]: adapters over the solver crates (argmin, clarabel).
+//! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts;
+//! - [`plots`]: SVG figures (Figs. 1–9 and the design plots); [`report`]: the HTML report page.
 //!
 //! The library never prints; the `motorsizer` binary does.
 
@@ -39,7 +40,9 @@ pub mod optim;
 pub mod output;
 pub mod paper;
 mod physics_error;
+pub mod plots;
 pub mod reference;
+pub mod report;
 pub mod run;
 pub mod screen;
 pub mod sim;
