@@ -31,6 +31,7 @@
 #![deny(clippy::float_cmp)]
 
 pub mod catalog;
+pub mod check;
 pub mod duty;
 pub mod envelope;
 pub mod fan;

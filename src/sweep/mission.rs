@@ -1,0 +1,123 @@
+//! A simulated mission as the thermal check and the energy balance need it.
+//!
+//! The loops' traces are samples (t, T, ω) with torque and speed varying linearly between
+//! them. The thermal network is judged on piecewise-constant segments: [`bin`] cuts the trace
+//! into windows and gives each window the torque with the same mean square (so the copper
+//! heating, ∝ T², is exact) and the mean speed. Windows much shorter than the winding time
+//! constant (tens to hundreds of seconds) make the binning error negligible.
+
+use crate::thermal::LoadSegment;
+
+/// One sample of a mission: torque and speed at a time (linear in between).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t_s: f64,
+    /// Shaft torque, N·m.
+    pub torque_nm: f64,
+    /// Shaft speed, rad/s.
+    pub speed_rad_s: f64,
+}
+
+/// Integrals of one window.
+#[derive(Debug, Clone, Copy, Default)]
+struct Window {
+    duration_s: f64,
+    t2_int: f64,
+    w_int: f64,
+}
+
+/// Adds the linear piece between `a` and `b` restricted to [t0, t1] ⊂ [a.t, b.t].
+fn add_piece(w: &mut Window, a: &Sample, b: &Sample, t0: f64, t1: f64) {
+    let h = b.t_s - a.t_s;
+    if h <= 0.0 || t1 <= t0 {
+        return;
+    }
+    let at = |t: f64| {
+        let s = (t - a.t_s) / h;
+        (
+            a.torque_nm + s * (b.torque_nm - a.torque_nm),
+            a.speed_rad_s + s * (b.speed_rad_s - a.speed_rad_s),
+        )
+    };
+    let (q0, w0) = at(t0);
+    let (q1, w1) = at(t1);
+    let d = t1 - t0;
+    // Exact for a linear torque: ∫T² = d·(q0² + q0·q1 + q1²)/3.
+    w.t2_int += d * (q0 * q0 + q0 * q1 + q1 * q1) / 3.0;
+    w.w_int += d * 0.5 * (w0 + w1);
+    w.duration_s += d;
+}
+
+/// Piecewise-constant thermal segments of `window_s` from a linearly interpolated trace:
+/// each segment has the window's RMS torque and mean speed. The last window may be shorter.
+pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
+    let mut out = Vec::new();
+    if samples.len() < 2 || !(window_s > 0.0) {
+        return out;
+    }
+    let t_start = samples[0].t_s;
+    let mut edge = t_start + window_s;
+    let mut cur = Window::default();
+    let mut flush = |cur: &mut Window, out: &mut Vec<LoadSegment>| {
+        if cur.duration_s > 0.0 {
+            out.push(LoadSegment::new(
+                cur.duration_s,
+                (cur.t2_int / cur.duration_s).sqrt(),
+                cur.w_int / cur.duration_s,
+            ));
+        }
+        *cur = Window::default();
+    };
+    for pair in samples.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        let mut t0 = a.t_s;
+        while b.t_s > edge {
+            add_piece(&mut cur, a, b, t0, edge);
+            flush(&mut cur, &mut out);
+            t0 = edge;
+            edge += window_s;
+        }
+        add_piece(&mut cur, a, b, t0, b.t_s);
+    }
+    flush(&mut cur, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn s(t_s: f64, torque_nm: f64, speed_rad_s: f64) -> Sample {
+        Sample {
+            t_s,
+            torque_nm,
+            speed_rad_s,
+        }
+    }
+
+    #[test]
+    fn constant_trace_gives_constant_segments() {
+        let tr: Vec<Sample> = (0..=100).map(|k| s(k as f64 * 0.1, 20.0, 300.0)).collect();
+        let seg = bin(&tr, 3.0);
+        assert_eq!(seg.len(), 4);
+        let total: f64 = seg.iter().map(|g| g.duration_s).sum();
+        assert!((total - 10.0).abs() < 1e-12);
+        assert!(seg.iter().all(|g| (g.torque_nm - 20.0).abs() < 1e-12));
+        assert!((seg[3].duration_s - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mean_square_torque_of_a_ramp_is_kept() {
+        // T rises 0 → 10 N m over 10 s: ∫T² = 1000/3; one window keeps it exactly.
+        let tr = [s(0.0, 0.0, 0.0), s(10.0, 10.0, 100.0)];
+        let seg = bin(&tr, 100.0);
+        assert_eq!(seg.len(), 1);
+        assert!((seg[0].torque_nm.powi(2) * 10.0 - 1000.0 / 3.0).abs() < 1e-9);
+        assert!((seg[0].speed_rad_s - 50.0).abs() < 1e-12);
+        // Split into windows, the total ∫T² is unchanged.
+        let seg = bin(&tr, 0.7);
+        let t2: f64 = seg.iter().map(|g| g.torque_nm.powi(2) * g.duration_s).sum();
+        assert!((t2 - 1000.0 / 3.0).abs() < 1e-9);
+    }
+}
