@@ -26,8 +26,9 @@ use super::control::{FirstOrderLag, PiController, PiGains};
 use super::engine::{LoadCycle, PieceCursor, RunSpan, System, Tolerance, integrate};
 use super::integrator::{Integrator, Rk4};
 use super::{SimError, check_positive, default_step_s};
+use crate::PhysicsError;
 use crate::envelope::Envelope;
-use crate::fan::{FanDuty, FanLoad};
+use crate::fan::{FanDuty, FanLoad, accel_time_s};
 use crate::units::{rad_s_to_rpm, rpm_to_rad_s, w_to_kw};
 
 /// The torque limit the PI command is clamped to: the smaller of a fixed torque and a motor
@@ -93,13 +94,6 @@ pub struct FanLoopParams {
     pub startup_s: Option<f64>,
     /// Number of damper periods after the start-up (default 1).
     pub periods: u32,
-}
-
-/// Eq. (8) of the paper: Δt = J·(artanh(√(k/M)·ω₂) − artanh(√(k/M)·ω₁))/√(M·k), the time to
-/// accelerate from ω₁ to ω₂ at constant motor torque M against k·ω². Needs M > k·ω₂².
-fn accel_time_eq8(j: f64, k: f64, m: f64, w1: f64, w2: f64) -> f64 {
-    let r = (k / m).sqrt();
-    j * ((r * w2).atanh() - (r * w1).atanh()) / (m * k).sqrt()
 }
 
 impl FanLoopParams {
@@ -216,7 +210,23 @@ impl FanLoopParams {
                 "a finite limit, or an explicit startup_s",
             ));
         }
-        Ok(1.1 * accel_time_eq8(self.inertia_kgm2, self.load.k_open, m, 0.0, w))
+        // Eq. (8) of the paper ([`accel_time_s`]); M > k₁·ω_sp² and M finite were checked
+        // above, so an error here can only come from a bad k₁ or J (also caught by
+        // `validate`).
+        let t =
+            accel_time_s(self.inertia_kgm2, m, self.load.k_open, 0.0, w).map_err(|e| match e {
+                PhysicsError::Invalid {
+                    quantity,
+                    value,
+                    accepted,
+                } => SimError::Invalid {
+                    quantity,
+                    value,
+                    accepted,
+                },
+                other => SimError::Unreachable(other.to_string()),
+            })?;
+        Ok(1.1 * t)
     }
 }
 
