@@ -231,6 +231,7 @@ where
             "finite values",
         ));
     }
+    let error_exponent = -1.0 / f64::from(I::EMBEDDED_ORDER + 1);
     let mut h_nom = match adaptive {
         Some(tol) => step_s.min(tol.max_step_s),
         None => step_s,
@@ -273,11 +274,18 @@ where
             let mut err = 0.0f64;
             for ((x0i, x1i), ei) in x.iter().zip(&r.x_end).zip(&r.x_err) {
                 let scale = tol.abs + tol.rel * x0i.abs().max(x1i.abs());
-                err = err.max(ei.abs() / scale);
+                let q = ei.abs() / scale;
+                // A NaN estimate must win (f64::max would drop it).
+                if q.is_nan() || q > err {
+                    err = q;
+                }
             }
-            // Standard controller: h·0.9·err^(−1/5), growth within [0.2, 5].
-            let factor = if err > 0.0 {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            // Standard controller: h·0.9·err^(−1/(q+1)) with q the embedded order (1/5 for
+            // Dormand–Prince), growth within [0.2, 5]; a non-finite estimate shrinks the step.
+            let factor = if !err.is_finite() {
+                0.2
+            } else if err > 0.0 {
+                (0.9 * err.powf(error_exponent)).clamp(0.2, 5.0)
             } else {
                 5.0
             };

@@ -18,12 +18,16 @@ pub struct StepResult<const N: usize> {
 }
 
 /// A one-step method. Implementations: [`Rk4`] (default, fixed step), [`Euler`] (test
-/// reference) and [`DormandPrince45`] (embedded error estimate for adaptive steps).
+/// reference), [`DormandPrince45`] (embedded error estimate for adaptive steps) and
+/// [`Ros34Pw2`] (linearly implicit, L-stable, adaptive: for stiff loops).
 pub trait Integrator {
     /// Global order of accuracy.
     const ORDER: u32;
     /// Whether `x_err` is a real error estimate, so the driver may adapt the step.
     const ADAPTIVE: bool = false;
+    /// Order of the embedded solution behind `x_err`: the estimate scales as
+    /// h^(EMBEDDED_ORDER + 1), which sets the exponent of the step-size controller.
+    const EMBEDDED_ORDER: u32 = Self::ORDER - 1;
 
     /// Advance `x` from `t_s` by `h_s`. `f(t, x)` is the derivative; it is called with times
     /// in `[t_s, t_s + h_s]` only.
@@ -110,6 +114,7 @@ pub struct DormandPrince45;
 impl Integrator for DormandPrince45 {
     const ORDER: u32 = 5;
     const ADAPTIVE: bool = true;
+    const EMBEDDED_ORDER: u32 = 4;
 
     #[inline]
     fn step<const N: usize, F>(&self, f: &mut F, t_s: f64, x: &[f64; N], h_s: f64) -> StepResult<N>
@@ -177,6 +182,262 @@ impl Integrator for DormandPrince45 {
     }
 }
 
+/// ROS34PW2 (Rang & Angermann, *BIT* 45 (2005) 761–787): a 4-stage Rosenbrock–W method of
+/// order 3 with an embedded order-2 solution, **L-stable** and stiffly accurate, with a
+/// third-order continuous extension (coefficients as registered in PETSc's `TSROSWRA34PW2`).
+///
+/// *Model.* Linearly implicit: with J ≈ ∂f/∂x at (t, x) and M = I − h·γ·J,
+/// M·kᵢ = h·f(t + αᵢh, x + Σ_{j<i} α_ij·k_j) + h·J·Σ_{j<i} γ_ij·k_j + γᵢ·h²·∂f/∂t,
+/// x₁ = x + Σ bᵢ·kᵢ, error estimate Σ (bᵢ − b̂ᵢ)·kᵢ. One LU factorisation of the N×N matrix
+/// M and N + 5 derivative evaluations per step: f at (t, x), N forward differences for J,
+/// one for ∂f/∂t, and stages 2–4. The midpoint is the method's own interpolant
+/// x(t + h/2) = x + Σ Bᵢ(½)·kᵢ (no extra evaluation; stiffly stable, unlike a Hermite cubic).
+///
+/// *Why.* A current loop of τ ≈ 10 ms bounds every explicit method to h ≲ 3τ however slowly
+/// the rest of the loop moves; an L-stable method damps the fast mode at any step, so the
+/// step follows the accuracy of the slow modes (vehicle, PI integral) alone. As a W-method it
+/// keeps order 2 even with an inexact Jacobian — useful since J is a finite-difference
+/// one and the torque clamp makes f only piecewise smooth.
+///
+/// *Assumptions.* f is smooth on the open step (the driver guarantees no breakpoint inside);
+/// J is rebuilt every step (no state is kept between steps). A singular M gives a non-finite
+/// result, which the driver reports as [`crate::sim::SimError::Diverged`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Ros34Pw2;
+
+/// Tableau of [`Ros34Pw2`].
+mod ros34pw2 {
+    pub(super) const GAMMA: f64 = 4.358_665_215_084_59e-1;
+    pub(super) const A21: f64 = 8.717_330_430_169_18e-1;
+    pub(super) const A31: f64 = 8.445_706_001_536_942e-1;
+    pub(super) const A32: f64 = -1.129_906_423_648_418_5e-1;
+    // A41 = A42 = 0, A43 = 1.
+    pub(super) const G21: f64 = -8.717_330_430_169_18e-1;
+    pub(super) const G31: f64 = -9.033_805_701_304_408e-1;
+    pub(super) const G32: f64 = 5.418_067_238_809_533e-2;
+    pub(super) const G41: f64 = 2.421_238_070_609_535e-1;
+    pub(super) const G42: f64 = -1.223_250_583_904_514_7;
+    pub(super) const G43: f64 = 5.452_602_553_351_021e-1;
+    pub(super) const B: [f64; 4] = [
+        2.421_238_070_609_535e-1,
+        -1.223_250_583_904_514_7,
+        1.545_260_255_335_102,
+        4.358_665_215_084_59e-1,
+    ];
+    pub(super) const B_EMBEDDED: [f64; 4] = [
+        3.781_090_314_581_937e-1,
+        -9.604_229_221_242_318e-2,
+        5.0e-1,
+        2.179_332_607_542_295e-1,
+    ];
+    /// Continuous extension Bᵢ(θ) = Σ_j P[i][j]·θ^(j+1).
+    pub(super) const P: [[f64; 3]; 4] = [
+        [
+            1.056_429_845_579_409_4,
+            -1.386_488_269_975_957_3,
+            0.572_182_231_457_501_6,
+        ],
+        [
+            2.296_429_974_281_067,
+            -8.262_611_700_275_677,
+            4.742_931_142_090_097,
+        ],
+        [
+            -1.307_599_564_525_376,
+            7.250_979_895_056_055,
+            -4.398_120_075_195_578,
+        ],
+        [
+            -1.045_260_255_335_102,
+            2.398_120_075_195_581,
+            -0.916_993_298_352_019_9,
+        ],
+    ];
+}
+
+/// Relative increment of the forward differences (√ε).
+const FD_REL: f64 = 1.490_116_119_384_765_6e-8;
+
+/// LU factorisation with partial pivoting of an N×N matrix, in place (L unit lower, U upper,
+/// row permutation in `perm`). Returns `false` if a pivot is zero or not finite.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // row k and row i of the same array, by index
+fn lu_factor<const N: usize>(a: &mut [[f64; N]; N], perm: &mut [usize; N]) -> bool {
+    for (i, p) in perm.iter_mut().enumerate() {
+        *p = i;
+    }
+    for k in 0..N {
+        let mut piv = k;
+        let mut best = a[k][k].abs();
+        for (i, row) in a.iter().enumerate().skip(k + 1) {
+            if row[k].abs() > best {
+                best = row[k].abs();
+                piv = i;
+            }
+        }
+        if !(best.is_finite() && best > 0.0) {
+            return false;
+        }
+        if piv != k {
+            a.swap(piv, k);
+            perm.swap(piv, k);
+        }
+        let inv = 1.0 / a[k][k];
+        for i in k + 1..N {
+            let l = a[i][k] * inv;
+            a[i][k] = l;
+            for j in k + 1..N {
+                a[i][j] -= l * a[k][j];
+            }
+        }
+    }
+    true
+}
+
+/// Solve LU·x = P·b with the factors of [`lu_factor`].
+#[inline(always)]
+fn lu_solve<const N: usize>(lu: &[[f64; N]; N], perm: &[usize; N], b: &[f64; N]) -> [f64; N] {
+    let mut y = [0.0; N];
+    for i in 0..N {
+        let mut s = b[perm[i]];
+        for j in 0..i {
+            s -= lu[i][j] * y[j];
+        }
+        y[i] = s;
+    }
+    for i in (0..N).rev() {
+        let mut s = y[i];
+        for j in i + 1..N {
+            s -= lu[i][j] * y[j];
+        }
+        y[i] = s / lu[i][i];
+    }
+    y
+}
+
+#[inline(always)]
+fn mat_vec<const N: usize>(m: &[[f64; N]; N], v: &[f64; N]) -> [f64; N] {
+    let mut y = [0.0; N];
+    for i in 0..N {
+        for j in 0..N {
+            y[i] += m[i][j] * v[j];
+        }
+    }
+    y
+}
+
+impl Integrator for Ros34Pw2 {
+    const ORDER: u32 = 3;
+    const ADAPTIVE: bool = true;
+    const EMBEDDED_ORDER: u32 = 2;
+
+    #[inline]
+    fn step<const N: usize, F>(&self, f: &mut F, t_s: f64, x: &[f64; N], h_s: f64) -> StepResult<N>
+    where
+        F: FnMut(f64, &[f64; N]) -> [f64; N],
+    {
+        use ros34pw2::*;
+        let h = h_s;
+        let f0 = f(t_s, x);
+        // Jacobian J[i][j] = ∂fᵢ/∂x_j and ∂f/∂t by forward differences.
+        let mut jac = [[0.0; N]; N];
+        for j in 0..N {
+            let mut xp = *x;
+            xp[j] += FD_REL * x[j].abs().max(1.0);
+            let d = xp[j] - x[j];
+            let fp = f(t_s, &xp);
+            for i in 0..N {
+                jac[i][j] = (fp[i] - f0[i]) / d;
+            }
+        }
+        let dt = (FD_REL * t_s.abs().max(1.0)).min(h);
+        let dt = (t_s + dt) - t_s;
+        let ft = f(t_s + dt, x);
+        let mut dfdt = [0.0; N];
+        for i in 0..N {
+            dfdt[i] = (ft[i] - f0[i]) / dt;
+        }
+        // M = I − hγJ, factorised once.
+        let mut m = [[0.0; N]; N];
+        for i in 0..N {
+            for j in 0..N {
+                m[i][j] = -h * GAMMA * jac[i][j];
+            }
+            m[i][i] += 1.0;
+        }
+        let mut perm = [0usize; N];
+        if !lu_factor(&mut m, &mut perm) {
+            return StepResult {
+                x_end: [f64::NAN; N],
+                x_mid: [f64::NAN; N],
+                x_err: [f64::NAN; N],
+            };
+        }
+        // γᵢ = Σ_j γ_ij (with the diagonal γ): the weights of h²·∂f/∂t.
+        let gam = [
+            GAMMA,
+            G21 + GAMMA,
+            G31 + G32 + GAMMA,
+            G41 + G42 + G43 + GAMMA,
+        ];
+        let alpha = [0.0, A21, A31 + A32, 1.0];
+        let h2 = h * h;
+        // Right-hand side h·fᵢ + h·J·gᵢ + γᵢ·h²·∂f/∂t.
+        let rhs = |fi: &[f64; N], jg: &[f64; N], gi: f64| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = h * (fi[i] + jg[i]) + gi * h2 * dfdt[i];
+            }
+            r
+        };
+        let comb = |c: &[(f64, &[f64; N])]| {
+            let mut y = [0.0; N];
+            for (a, k) in c {
+                for i in 0..N {
+                    y[i] += a * k[i];
+                }
+            }
+            y
+        };
+        let plus = |c: &[f64; N]| {
+            let mut y = *x;
+            for i in 0..N {
+                y[i] += c[i];
+            }
+            y
+        };
+        let k1 = lu_solve(&m, &perm, &rhs(&f0, &[0.0; N], gam[0]));
+        let f2 = f(t_s + alpha[1] * h, &plus(&comb(&[(A21, &k1)])));
+        let j2 = mat_vec(&jac, &comb(&[(G21, &k1)]));
+        let k2 = lu_solve(&m, &perm, &rhs(&f2, &j2, gam[1]));
+        let f3 = f(t_s + alpha[2] * h, &plus(&comb(&[(A31, &k1), (A32, &k2)])));
+        let j3 = mat_vec(&jac, &comb(&[(G31, &k1), (G32, &k2)]));
+        let k3 = lu_solve(&m, &perm, &rhs(&f3, &j3, gam[2]));
+        let f4 = f(t_s + h, &plus(&k3));
+        let j4 = mat_vec(&jac, &comb(&[(G41, &k1), (G42, &k2), (G43, &k3)]));
+        let k4 = lu_solve(&m, &perm, &rhs(&f4, &j4, gam[3]));
+        let ks = [&k1, &k2, &k3, &k4];
+        let mut x_end = *x;
+        let mut x_mid = *x;
+        let mut x_err = [0.0; N];
+        for (s, k) in ks.iter().enumerate() {
+            // Bₛ(½) = P[s][0]/2 + P[s][1]/4 + P[s][2]/8.
+            let bm = 0.5 * P[s][0] + 0.25 * P[s][1] + 0.125 * P[s][2];
+            let be = B[s] - B_EMBEDDED[s];
+            for i in 0..N {
+                x_end[i] += B[s] * k[i];
+                x_mid[i] += bm * k[i];
+                x_err[i] += be * k[i];
+            }
+        }
+        StepResult {
+            x_end,
+            x_mid,
+            x_err,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,5 +460,82 @@ mod tests {
         let mut f = |_t: f64, x: &[f64; 2]| [x[1], -x[0]];
         let r = Euler.step(&mut f, 0.0, &[1.0, 0.0], 0.1);
         assert!((r.x_end[0] - 1.0).abs() < 1e-15 && (r.x_end[1] + 0.1).abs() < 1e-15);
+    }
+
+    /// Global error at t = 1 of dx/dt = λ(x − cos t) − sin t (exact x = cos t + e^{λt}·(x₀ − 1))
+    /// with n fixed steps of `I`, and the largest midpoint error.
+    fn global_error<I: Integrator>(integ: &I, lambda: f64, n: usize) -> (f64, f64) {
+        let exact = |t: f64| t.cos() + (lambda * t).exp() * 0.5;
+        let mut f = |t: f64, x: &[f64; 1]| [lambda * (x[0] - t.cos()) - t.sin()];
+        let h = 1.0 / n as f64;
+        let mut x = [exact(0.0)];
+        let mut mid_err = 0.0f64;
+        for i in 0..n {
+            let t = i as f64 * h;
+            let r = integ.step(&mut f, t, &x, h);
+            // The midpoint carries the step-start error forward; compare locally.
+            let local = exact(t + 0.5 * h) - (exact(t) - x[0]) * (0.5 * h * lambda).exp();
+            mid_err = mid_err.max((r.x_mid[0] - local).abs());
+            x = r.x_end;
+        }
+        ((x[0] - exact(1.0)).abs(), mid_err)
+    }
+
+    #[test]
+    fn ros34pw2_is_third_order_and_its_midpoint_converges() {
+        // Non-autonomous, mildly stiff (λ = −2): halving h divides the error by ≈ 2³ = 8.
+        let (e1, m1) = global_error(&Ros34Pw2, -2.0, 20);
+        let (e2, m2) = global_error(&Ros34Pw2, -2.0, 40);
+        let rate = (e1 / e2).log2();
+        assert!((2.7..3.4).contains(&rate), "order {rate} ({e1}, {e2})");
+        // The continuous extension is at least second order locally (error ∝ h³).
+        let mrate = (m1 / m2).log2();
+        assert!(mrate > 2.5, "midpoint rate {mrate} ({m1}, {m2})");
+    }
+
+    #[test]
+    fn ros34pw2_is_l_stable() {
+        // λ = −1e6 with h = 0.1: the fast mode vanishes in one step (R(∞) = 0) and the
+        // result sits on the slow solution cos t; RK4 would blow up.
+        let lambda = -1e6;
+        let mut f = |t: f64, x: &[f64; 1]| [lambda * (x[0] - t.cos()) - t.sin()];
+        let r = Ros34Pw2.step(&mut f, 0.0, &[2.0], 0.1);
+        // From x₀ = 2, far off the slow manifold: what is left is the slow part's O(h³) error.
+        assert!((r.x_end[0] - 0.1f64.cos()).abs() < 1e-4, "{}", r.x_end[0]);
+        // The interpolant does not resolve the initial layer (no polynomial can), but it
+        // damps it rather than amplifying it by |λ|·h = 1e5 as a Hermite cubic through f₀
+        // would: the midpoint error stays below the initial offset x₀ − cos 0 = 1.
+        let mid_err = (r.x_mid[0] - 0.05f64.cos()).abs();
+        assert!(mid_err < 0.75, "{}", r.x_mid[0]);
+        // Started on the slow manifold, the midpoint is accurate.
+        let r = Ros34Pw2.step(&mut f, 0.0, &[1.0], 0.1);
+        assert!((r.x_mid[0] - 0.05f64.cos()).abs() < 1e-4, "{}", r.x_mid[0]);
+        let e = r.x_err[0].abs();
+        assert!(e.is_finite());
+    }
+
+    #[test]
+    fn ros34pw2_error_estimate_is_third_order_locally() {
+        // One step of x' = −x from 1: |err| ∝ h³ (embedded order 2).
+        let mut f = |_t: f64, x: &[f64; 1]| [-x[0]];
+        let e1 = Ros34Pw2.step(&mut f, 0.0, &[1.0], 0.1).x_err[0].abs();
+        let e2 = Ros34Pw2.step(&mut f, 0.0, &[1.0], 0.05).x_err[0].abs();
+        let rate = (e1 / e2).log2();
+        assert!((2.6..3.4).contains(&rate), "{rate}");
+    }
+
+    #[test]
+    fn lu_solves_a_pivoting_system() {
+        let mut a = [[0.0, 2.0, 1.0], [1.0, 1.0, 0.0], [3.0, 0.0, 1.0]];
+        let orig = a;
+        let mut p = [0usize; 3];
+        assert!(lu_factor(&mut a, &mut p));
+        let x = lu_solve(&a, &p, &[3.0, 2.0, 4.0]);
+        for (row, b) in orig.iter().zip([3.0, 2.0, 4.0]) {
+            let r: f64 = row.iter().zip(&x).map(|(a, x)| a * x).sum();
+            assert!((r - b).abs() < 1e-14);
+        }
+        let mut sing = [[1.0, 2.0], [2.0, 4.0]];
+        assert!(!lu_factor(&mut sing, &mut [0usize; 2]));
     }
 }

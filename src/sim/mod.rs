@@ -44,7 +44,7 @@ pub use fan_loop::{
     DamperSchedule, FanInput, FanLoopParams, FanRun, FanRunOptions, FanTraceRow, TorqueLimit,
     run_fan, run_fan_with, write_trace_csv,
 };
-pub use integrator::{DormandPrince45, Euler, Integrator, Rk4, StepResult};
+pub use integrator::{DormandPrince45, Euler, Integrator, Rk4, Ros34Pw2, StepResult};
 pub use road_profile::{GradeBand, RandomRoadSettings, RoadPoint, RoadProfile, Slot, table2_bands};
 
 /// Ratio between the fastest time constant and the default step: `h = τ_min / 5`.
