@@ -240,6 +240,12 @@ where
     let mut x = x0;
     let mut steps = 0u64;
     let mut stop_idx = 0usize;
+    // Adaptive restarts: the input has a kink or jump at a load breakpoint, so the long step
+    // carried over from a smooth piece is usually rejected there, several times. The first
+    // step after a breakpoint is therefore capped by the step the controller proposed after
+    // the previous breakpoint's first accepted step (learned, so it adapts both ways).
+    let mut restart_h: Option<f64> = None;
+    let mut after_break = false;
     while t < t_end_s {
         // Next hard boundary: end, next stop, next load breakpoint.
         while stop_idx < stops_s.len() && stops_s[stop_idx] <= t {
@@ -249,8 +255,17 @@ where
         if let Some(&s) = stops_s.get(stop_idx) {
             boundary = boundary.min(s);
         }
+        let mut boundary_is_break = false;
         if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t) {
-            boundary = boundary.min(b);
+            if b <= boundary {
+                boundary = b;
+                boundary_is_break = true;
+            }
+        }
+        if adaptive.is_some() && after_break {
+            if let Some(rh) = restart_h {
+                h_nom = h_nom.min(rh);
+            }
         }
         let t0 = t;
         let u0 = load.value_at(t0, false);
@@ -285,13 +300,22 @@ where
             let factor = if !err.is_finite() {
                 0.2
             } else if err > 0.0 {
-                (0.9 * err.powf(error_exponent)).clamp(0.2, 5.0)
+                let shrink = match I::EMBEDDED_ORDER {
+                    // err^(−1/3) without the cost of a general power (a hot path for
+                    // order-3 methods with cheap steps).
+                    2 => 1.0 / err.cbrt(),
+                    _ => err.powf(error_exponent),
+                };
+                (0.9 * shrink).clamp(0.2, 5.0)
             } else {
                 5.0
             };
             if err <= 1.0 {
                 // A step shortened to land on a boundary does not shrink the next one.
                 h_nom = (h_nom.max(h) * factor).min(tol.max_step_s);
+                if after_break {
+                    restart_h = Some(h_nom);
+                }
                 break (t1, r);
             }
             h_nom = h * factor;
@@ -324,6 +348,7 @@ where
         });
         x = r.x_end;
         t = t1;
+        after_break = boundary_is_break && t1 == boundary;
         steps += 1;
         if steps as f64 > MAX_STEPS {
             return Err(SimError::invalid(

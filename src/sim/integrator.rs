@@ -11,7 +11,7 @@ pub struct StepResult<const N: usize> {
     pub x_end: [f64; N],
     /// State at t + h/2 from the method's continuous extension (used for Simpson quadrature
     /// of the outputs; order 3 for [`Rk4`], 1 for [`Euler`], cubic Hermite for
-    /// [`DormandPrince45`]).
+    /// [`DormandPrince45`], the chord for [`Ros34Pw2`]).
     pub x_mid: [f64; N],
     /// Local error estimate of `x_end` (zeros for methods without an embedded estimate).
     pub x_err: [f64; N],
@@ -183,15 +183,21 @@ impl Integrator for DormandPrince45 {
 }
 
 /// ROS34PW2 (Rang & Angermann, *BIT* 45 (2005) 761–787): a 4-stage Rosenbrock–W method of
-/// order 3 with an embedded order-2 solution, **L-stable** and stiffly accurate, with a
-/// third-order continuous extension (coefficients as registered in PETSc's `TSROSWRA34PW2`).
+/// order 3 with an embedded order-2 solution, **L-stable** and stiffly accurate
+/// (coefficients as registered in PETSc's `TSROSWRA34PW2`).
 ///
 /// *Model.* Linearly implicit: with J ≈ ∂f/∂x at (t, x) and M = I − h·γ·J,
 /// M·kᵢ = h·f(t + αᵢh, x + Σ_{j<i} α_ij·k_j) + h·J·Σ_{j<i} γ_ij·k_j + γᵢ·h²·∂f/∂t,
 /// x₁ = x + Σ bᵢ·kᵢ, error estimate Σ (bᵢ − b̂ᵢ)·kᵢ. One LU factorisation of the N×N matrix
 /// M and N + 5 derivative evaluations per step: f at (t, x), N forward differences for J,
-/// one for ∂f/∂t, and stages 2–4. The midpoint is the method's own interpolant
-/// x(t + h/2) = x + Σ Bᵢ(½)·kᵢ (no extra evaluation; stiffly stable, unlike a Hermite cubic).
+/// one for ∂f/∂t, and stages 2–4.
+///
+/// *Midpoint.* The chord x_m = (x₀ + x₁)/2 (second order). Simpson's rule on it is exact for
+/// outputs that are linear or quadratic in a state moving linearly in time (a grade ramp),
+/// and it never leaves the range of the step's end values. The method's third-order
+/// interpolant (PETSc's `binterpt`) was tried first: it overshot at a torque-clamp exit
+/// inside a long step by 0.1 % of the limit (no polynomial resolves an unlocated kink), and a
+/// Hermite cubic through f₀, f₁ amplifies any off-manifold error of a stiff mode by h/τ.
 ///
 /// *Why.* A current loop of τ ≈ 10 ms bounds every explicit method to h ≲ 3τ however slowly
 /// the rest of the loop moves; an L-stable method damps the fast mode at any step, so the
@@ -229,29 +235,6 @@ mod ros34pw2 {
         -9.604_229_221_242_318e-2,
         5.0e-1,
         2.179_332_607_542_295e-1,
-    ];
-    /// Continuous extension Bᵢ(θ) = Σ_j P[i][j]·θ^(j+1).
-    pub(super) const P: [[f64; 3]; 4] = [
-        [
-            1.056_429_845_579_409_4,
-            -1.386_488_269_975_957_3,
-            0.572_182_231_457_501_6,
-        ],
-        [
-            2.296_429_974_281_067,
-            -8.262_611_700_275_677,
-            4.742_931_142_090_097,
-        ],
-        [
-            -1.307_599_564_525_376,
-            7.250_979_895_056_055,
-            -4.398_120_075_195_578,
-        ],
-        [
-            -1.045_260_255_335_102,
-            2.398_120_075_195_581,
-            -0.916_993_298_352_019_9,
-        ],
     ];
 }
 
@@ -421,12 +404,10 @@ impl Integrator for Ros34Pw2 {
         let mut x_mid = *x;
         let mut x_err = [0.0; N];
         for (s, k) in ks.iter().enumerate() {
-            // Bₛ(½) = P[s][0]/2 + P[s][1]/4 + P[s][2]/8.
-            let bm = 0.5 * P[s][0] + 0.25 * P[s][1] + 0.125 * P[s][2];
             let be = B[s] - B_EMBEDDED[s];
             for i in 0..N {
                 x_end[i] += B[s] * k[i];
-                x_mid[i] += bm * k[i];
+                x_mid[i] += 0.5 * B[s] * k[i];
                 x_err[i] += be * k[i];
             }
         }
@@ -488,9 +469,9 @@ mod tests {
         let (e2, m2) = global_error(&Ros34Pw2, -2.0, 40);
         let rate = (e1 / e2).log2();
         assert!((2.7..3.4).contains(&rate), "order {rate} ({e1}, {e2})");
-        // The continuous extension is at least second order locally (error ∝ h³).
+        // The chord midpoint is second order locally (error ∝ h²).
         let mrate = (m1 / m2).log2();
-        assert!(mrate > 2.5, "midpoint rate {mrate} ({m1}, {m2})");
+        assert!(mrate > 1.8, "midpoint rate {mrate} ({m1}, {m2})");
     }
 
     #[test]
@@ -502,14 +483,11 @@ mod tests {
         let r = Ros34Pw2.step(&mut f, 0.0, &[2.0], 0.1);
         // From x₀ = 2, far off the slow manifold: what is left is the slow part's O(h³) error.
         assert!((r.x_end[0] - 0.1f64.cos()).abs() < 1e-4, "{}", r.x_end[0]);
-        // The interpolant does not resolve the initial layer (no polynomial can), but it
-        // damps it rather than amplifying it by |λ|·h = 1e5 as a Hermite cubic through f₀
-        // would: the midpoint error stays below the initial offset x₀ − cos 0 = 1.
-        let mid_err = (r.x_mid[0] - 0.05f64.cos()).abs();
-        assert!(mid_err < 0.75, "{}", r.x_mid[0]);
-        // Started on the slow manifold, the midpoint is accurate.
+        // The chord midpoint lies between the end values: no amplification of the layer.
+        assert!(r.x_mid[0] < 2.0 && r.x_mid[0] > 0.99, "{}", r.x_mid[0]);
+        // Started on the slow manifold, the midpoint is the chord of cos t (error h²/8·cos).
         let r = Ros34Pw2.step(&mut f, 0.0, &[1.0], 0.1);
-        assert!((r.x_mid[0] - 0.05f64.cos()).abs() < 1e-4, "{}", r.x_mid[0]);
+        assert!((r.x_mid[0] - 0.05f64.cos()).abs() < 2e-3, "{}", r.x_mid[0]);
         let e = r.x_err[0].abs();
         assert!(e.is_finite());
     }
