@@ -24,12 +24,48 @@ pub fn traction_force_n(
     validate::finite("motor_torque_nm", motor_torque_nm)?;
     validate::gearbox(gearbox)?;
     validate::positive("wheel_radius_m", wheel_radius_m)?;
-    let ideal_n = motor_torque_nm * gearbox.ratio / wheel_radius_m;
-    Ok(if motor_torque_nm >= 0.0 {
-        ideal_n * gearbox.efficiency
-    } else {
-        ideal_n / gearbox.efficiency
-    })
+    Ok(ForceMap::new(gearbox, wheel_radius_m).force_n(motor_torque_nm))
+}
+
+/// Eq. (2) with regeneration as two precomputed slopes, for the simulation hot path: the
+/// same map as [`traction_force_n`] (which is built on it), without validation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ForceMap {
+    /// i·η/r, N per N·m (motoring).
+    motoring_n_per_nm: f64,
+    /// i/(η·r), N per N·m (regenerating).
+    regen_n_per_nm: f64,
+}
+
+impl ForceMap {
+    /// The slopes of eq. (2) for `gearbox` and wheel radius `wheel_radius_m` (unchecked).
+    pub(crate) fn new(gearbox: &Gearbox, wheel_radius_m: f64) -> ForceMap {
+        let ideal = gearbox.ratio / wheel_radius_m;
+        ForceMap {
+            motoring_n_per_nm: ideal * gearbox.efficiency,
+            regen_n_per_nm: ideal / gearbox.efficiency,
+        }
+    }
+
+    /// dF/dT at `motor_torque_nm` (the one-sided slope i·η/r at T = 0), N per N·m.
+    #[inline(always)]
+    pub(crate) fn slope(&self, motor_torque_nm: f64) -> f64 {
+        if motor_torque_nm >= 0.0 {
+            self.motoring_n_per_nm
+        } else {
+            self.regen_n_per_nm
+        }
+    }
+
+    /// Wheel force for motor torque `motor_torque_nm`, N: T·i·η/r for T ≥ 0, T·i/(η·r) below.
+    #[inline(always)]
+    pub(crate) fn force_n(&self, motor_torque_nm: f64) -> f64 {
+        if motor_torque_nm >= 0.0 {
+            motor_torque_nm * self.motoring_n_per_nm
+        } else {
+            motor_torque_nm * self.regen_n_per_nm
+        }
+    }
 }
 
 /// Inverse of eq. (2) (see [`traction_force_n`]): the motor torque that yields wheel force

@@ -26,6 +26,7 @@ mod validate;
 #[allow(unused_imports)]
 use crate::envelope::Envelope;
 
+pub(crate) use force::ForceMap;
 pub use force::{motor_torque_for_force_nm, traction_force_n};
 pub use gradeability::{
     gradeability_closed_form_rad, gradeability_envelope_rad, gradeability_numeric_rad,
@@ -36,6 +37,7 @@ pub use required::{
     GradeTorquePoint, SpeedTorqueCurve, SpeedTorquePoint, required_motor_torque_nm,
     torque_vs_grade, torque_vs_speed,
 };
+pub(crate) use road_load::{RoadAngle, RoadLoadModel};
 pub use road_load::{RoadLoad, aero_drag_n, equivalent_mass_kg, road_load};
 pub use sensitivity::{SensitivityCell, sensitivity};
 pub use top_speed::{TopSpeed, TopSpeedLimit, top_speed_m_s};

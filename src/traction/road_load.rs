@@ -97,14 +97,103 @@ pub fn road_load(
     validate::road_angle("grade_rad", grade_rad)?;
     validate::finite("accel_m_s2", accel_m_s2)?;
     let m_eq = equivalent_mass_kg(vehicle, gearbox, motor_inertia_kgm2)?;
-    let w = vehicle.weight_n();
     let direction = if speed_m_s < 0.0 { -1.0 } else { 1.0 };
-    Ok(RoadLoad {
-        rolling_n: direction * vehicle.c_rr * w * grade_rad.cos(),
-        aero_n: aero_unchecked(vehicle, speed_m_s),
-        grade_n: w * grade_rad.sin(),
-        inertia_n: m_eq * accel_m_s2,
-    })
+    Ok(RoadLoadModel::new(vehicle, m_eq).at(
+        speed_m_s,
+        RoadAngle::from_rad(grade_rad),
+        accel_m_s2,
+        direction,
+    ))
+}
+
+/// A road angle α carried as (sin α, cos α), so that the hot path needs no trigonometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RoadAngle {
+    /// sin α.
+    pub(crate) sin: f64,
+    /// cos α.
+    pub(crate) cos: f64,
+}
+
+impl RoadAngle {
+    /// From α in rad.
+    pub(crate) fn from_rad(angle_rad: f64) -> RoadAngle {
+        RoadAngle {
+            sin: angle_rad.sin(),
+            cos: angle_rad.cos(),
+        }
+    }
+
+    /// From a grade in percent, g = 100·tan α: cos α = 1/√(1 + (g/100)²), sin α = (g/100)·cos α
+    /// (one square root, no trigonometric call).
+    #[inline]
+    pub(crate) fn from_grade_pct(grade_pct: f64) -> RoadAngle {
+        let t = 0.01 * grade_pct;
+        let cos = 1.0 / (1.0 + t * t).sqrt();
+        RoadAngle { sin: t * cos, cos }
+    }
+}
+
+/// The unchecked twin of [`road_load`] for the simulation hot path (and the body of
+/// [`road_load`] itself): the same eq. (1) terms with the vehicle's coefficients and the
+/// equivalent mass precomputed, the angle as (sin α, cos α) and the direction factor of the
+/// rolling term supplied by the caller (`sgn(v)` in [`road_load`]; the closed loop passes a
+/// regularised sign so that rolling resistance vanishes at standstill instead of pushing
+/// the vehicle backwards). No validation, no allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RoadLoadModel {
+    /// m·g, N.
+    weight_n: f64,
+    /// c_rr·m·g, N.
+    rolling_n: f64,
+    /// ½·ρ·A·c_d, N/(m/s)².
+    aero_n_per_m2_s2: f64,
+    /// m_eq, kg.
+    m_eq_kg: f64,
+}
+
+impl RoadLoadModel {
+    /// The coefficients of `vehicle` with equivalent mass `m_eq_kg` ([`equivalent_mass_kg`]).
+    pub(crate) fn new(vehicle: &Vehicle, m_eq_kg: f64) -> RoadLoadModel {
+        let weight_n = vehicle.weight_n();
+        RoadLoadModel {
+            weight_n,
+            rolling_n: vehicle.c_rr * weight_n,
+            aero_n_per_m2_s2: aero_unchecked(vehicle, 1.0),
+            m_eq_kg,
+        }
+    }
+
+    /// The four terms at speed `speed_m_s`, angle `angle`, acceleration `accel_m_s2`, with
+    /// `rolling_direction` multiplying the rolling term, N.
+    #[inline(always)]
+    pub(crate) fn at(
+        &self,
+        speed_m_s: f64,
+        angle: RoadAngle,
+        accel_m_s2: f64,
+        rolling_direction: f64,
+    ) -> RoadLoad {
+        RoadLoad {
+            rolling_n: rolling_direction * self.rolling_n * angle.cos,
+            aero_n: self.aero_n_per_m2_s2 * speed_m_s * speed_m_s.abs(),
+            grade_n: self.weight_n * angle.sin,
+            inertia_n: self.m_eq_kg * accel_m_s2,
+        }
+    }
+
+    /// ∂(rolling + aero + grade)/∂v at `speed_m_s` when the rolling direction factor has
+    /// slope `rolling_direction_slope` (per m/s) there, N per m/s.
+    #[inline(always)]
+    pub(crate) fn speed_slope(
+        &self,
+        speed_m_s: f64,
+        angle: RoadAngle,
+        rolling_direction_slope: f64,
+    ) -> f64 {
+        rolling_direction_slope * self.rolling_n * angle.cos
+            + 2.0 * self.aero_n_per_m2_s2 * speed_m_s.abs()
+    }
 }
 
 #[cfg(test)]
@@ -139,6 +228,37 @@ mod tests {
         let creeping = road_load(&sweeper(), &g, 0.0, 1e-9, 0.0, 0.0).unwrap();
         assert!((at_rest.total_n() - creeping.total_n()).abs() < 1e-9);
         assert!(at_rest.rolling_n > 600.0);
+    }
+
+    #[test]
+    fn unchecked_twin_agrees_with_road_load() {
+        let g = Gearbox::paper_sweeper();
+        let v = sweeper();
+        let m_eq = equivalent_mass_kg(&v, &g, 0.0922).unwrap();
+        for grade_pct in [-40.0, -12.5, 0.0, 3.0, 15.0, 30.0, 100.0] {
+            for (speed, accel) in [(0.0, 0.0), (1.389, 0.3), (13.9, -1.0), (-2.0, 0.5)] {
+                let rad = crate::units::grade_pct_to_rad(grade_pct);
+                let checked = road_load(&v, &g, 0.0922, speed, rad, accel).unwrap();
+                let dir = if speed < 0.0 { -1.0 } else { 1.0 };
+                let fast = RoadLoadModel::new(&v, m_eq).at(
+                    speed,
+                    RoadAngle::from_grade_pct(grade_pct),
+                    accel,
+                    dir,
+                );
+                for (a, b) in [
+                    (checked.rolling_n, fast.rolling_n),
+                    (checked.aero_n, fast.aero_n),
+                    (checked.grade_n, fast.grade_n),
+                    (checked.inertia_n, fast.inertia_n),
+                ] {
+                    assert!(
+                        (a - b).abs() <= 1e-12 * a.abs().max(1.0),
+                        "{grade_pct}: {a} {b}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
