@@ -34,6 +34,13 @@ pub trait System<const N: usize> {
 
     /// dx/dt at time `t_s`, state `x`, input `input`.
     fn derivative(&self, t_s: f64, x: &[f64; N], input: &Self::Input) -> [f64; N];
+
+    /// The Jacobian J[i][j] = ∂fᵢ/∂x_j of [`System::derivative`], if the system provides it
+    /// analytically (used by linearly implicit integrators; `None`, the default, makes them
+    /// fall back to finite differences).
+    fn jacobian(&self, _t_s: f64, _x: &[f64; N], _input: &Self::Input) -> Option<[[f64; N]; N]> {
+        None
+    }
 }
 
 /// A cursor over sorted breakpoints b₀ ≤ b₁ ≤ … ≤ b_{m−1}, which split the time axis into
@@ -256,25 +263,23 @@ where
             boundary = boundary.min(s);
         }
         let mut boundary_is_break = false;
-        if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t) {
-            if b <= boundary {
-                boundary = b;
-                boundary_is_break = true;
-            }
+        if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t)
+            && b <= boundary
+        {
+            boundary = b;
+            boundary_is_break = true;
         }
-        if adaptive.is_some() && after_break {
-            if let Some(rh) = restart_h {
-                h_nom = h_nom.min(rh);
-            }
+        if adaptive.is_some()
+            && after_break
+            && let Some(rh) = restart_h
+        {
+            h_nom = h_nom.min(rh);
         }
         let t0 = t;
         let u0 = load.value_at(t0, false);
-        let (t1, r) = loop {
-            let t1 = if boundary - (t0 + h_nom) <= 1e-6 * h_nom {
-                boundary
-            } else {
-                t0 + h_nom
-            };
+        let (t1, r, landed) = loop {
+            let landed = boundary - (t0 + h_nom) <= 1e-6 * h_nom;
+            let t1 = if landed { boundary } else { t0 + h_nom };
             let h = t1 - t0;
             let mut f = |ts: f64, xs: &[f64; N]| {
                 // Clamp into the step so rounding in t0 + h never leaks into the next piece.
@@ -282,9 +287,11 @@ where
                 let u = if tc > t0 { load.value_at(tc, true) } else { u0 };
                 system.derivative(tc, xs, &u)
             };
-            let r = integrator.step(&mut f, t0, &x, h);
+            // The Jacobian is only ever wanted at the step start (input u0).
+            let mut jac = |xs: &[f64; N]| system.jacobian(t0, xs, &u0);
+            let r = integrator.step_with_jacobian(&mut f, &mut jac, t0, &x, h);
             let Some(tol) = adaptive else {
-                break (t1, r);
+                break (t1, r, landed);
             };
             let mut err = 0.0f64;
             for ((x0i, x1i), ei) in x.iter().zip(&r.x_end).zip(&r.x_err) {
@@ -316,7 +323,7 @@ where
                 if after_break {
                     restart_h = Some(h_nom);
                 }
-                break (t1, r);
+                break (t1, r, landed);
             }
             h_nom = h * factor;
             if h_nom.is_nan() || h_nom <= 1e-12 * (1.0 + t0.abs()) {
@@ -348,7 +355,7 @@ where
         });
         x = r.x_end;
         t = t1;
-        after_break = boundary_is_break && t1 == boundary;
+        after_break = boundary_is_break && landed;
         steps += 1;
         if steps as f64 > MAX_STEPS {
             return Err(SimError::invalid(

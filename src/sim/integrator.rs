@@ -34,6 +34,26 @@ pub trait Integrator {
     fn step<const N: usize, F>(&self, f: &mut F, t_s: f64, x: &[f64; N], h_s: f64) -> StepResult<N>
     where
         F: FnMut(f64, &[f64; N]) -> [f64; N];
+
+    /// As [`Integrator::step`], with `jac(x)` giving the Jacobian ∂f/∂x at time `t_s` when the
+    /// system has one analytically (`None` otherwise). Explicit methods ignore it (the
+    /// default); [`Ros34Pw2`] uses it instead of finite differences.
+    #[inline]
+    fn step_with_jacobian<const N: usize, F, J>(
+        &self,
+        f: &mut F,
+        jac: &mut J,
+        t_s: f64,
+        x: &[f64; N],
+        h_s: f64,
+    ) -> StepResult<N>
+    where
+        F: FnMut(f64, &[f64; N]) -> [f64; N],
+        J: FnMut(&[f64; N]) -> Option<[[f64; N]; N]>,
+    {
+        let _ = jac;
+        self.step(f, t_s, x, h_s)
+    }
 }
 
 #[inline(always)]
@@ -319,103 +339,141 @@ impl Integrator for Ros34Pw2 {
     where
         F: FnMut(f64, &[f64; N]) -> [f64; N],
     {
-        use ros34pw2::*;
-        let h = h_s;
-        let f0 = f(t_s, x);
-        // Jacobian J[i][j] = ∂fᵢ/∂x_j and ∂f/∂t by forward differences.
-        let mut jac = [[0.0; N]; N];
-        for j in 0..N {
-            let mut xp = *x;
-            xp[j] += FD_REL * x[j].abs().max(1.0);
-            let d = xp[j] - x[j];
-            let fp = f(t_s, &xp);
-            for i in 0..N {
-                jac[i][j] = (fp[i] - f0[i]) / d;
-            }
-        }
-        let dt = (FD_REL * t_s.abs().max(1.0)).min(h);
-        let dt = (t_s + dt) - t_s;
-        let ft = f(t_s + dt, x);
-        let mut dfdt = [0.0; N];
-        for i in 0..N {
-            dfdt[i] = (ft[i] - f0[i]) / dt;
-        }
-        // M = I − hγJ, factorised once.
-        let mut m = [[0.0; N]; N];
-        for i in 0..N {
+        ros34pw2_step(f, &mut |_: &[f64; N]| None, t_s, x, h_s)
+    }
+
+    #[inline]
+    fn step_with_jacobian<const N: usize, F, J>(
+        &self,
+        f: &mut F,
+        jac: &mut J,
+        t_s: f64,
+        x: &[f64; N],
+        h_s: f64,
+    ) -> StepResult<N>
+    where
+        F: FnMut(f64, &[f64; N]) -> [f64; N],
+        J: FnMut(&[f64; N]) -> Option<[[f64; N]; N]>,
+    {
+        ros34pw2_step(f, jac, t_s, x, h_s)
+    }
+}
+
+#[inline(always)]
+fn ros34pw2_step<const N: usize, F, J>(
+    f: &mut F,
+    analytic_jac: &mut J,
+    t_s: f64,
+    x: &[f64; N],
+    h_s: f64,
+) -> StepResult<N>
+where
+    F: FnMut(f64, &[f64; N]) -> [f64; N],
+    J: FnMut(&[f64; N]) -> Option<[[f64; N]; N]>,
+{
+    use ros34pw2::*;
+    let h = h_s;
+    let f0 = f(t_s, x);
+    // Jacobian J[i][j] = ∂fᵢ/∂x_j (analytic if given, else forward differences) and
+    // ∂f/∂t by a forward difference.
+    let jac = match analytic_jac(x) {
+        Some(j) => j,
+        None => {
+            let mut jac = [[0.0; N]; N];
             for j in 0..N {
-                m[i][j] = -h * GAMMA * jac[i][j];
-            }
-            m[i][i] += 1.0;
-        }
-        let mut perm = [0usize; N];
-        if !lu_factor(&mut m, &mut perm) {
-            return StepResult {
-                x_end: [f64::NAN; N],
-                x_mid: [f64::NAN; N],
-                x_err: [f64::NAN; N],
-            };
-        }
-        // γᵢ = Σ_j γ_ij (with the diagonal γ): the weights of h²·∂f/∂t.
-        let gam = [
-            GAMMA,
-            G21 + GAMMA,
-            G31 + G32 + GAMMA,
-            G41 + G42 + G43 + GAMMA,
-        ];
-        let alpha = [0.0, A21, A31 + A32, 1.0];
-        let h2 = h * h;
-        // Right-hand side h·fᵢ + h·J·gᵢ + γᵢ·h²·∂f/∂t.
-        let rhs = |fi: &[f64; N], jg: &[f64; N], gi: f64| {
-            let mut r = [0.0; N];
-            for i in 0..N {
-                r[i] = h * (fi[i] + jg[i]) + gi * h2 * dfdt[i];
-            }
-            r
-        };
-        let comb = |c: &[(f64, &[f64; N])]| {
-            let mut y = [0.0; N];
-            for (a, k) in c {
+                let mut xp = *x;
+                xp[j] += FD_REL * x[j].abs().max(1.0);
+                let d = xp[j] - x[j];
+                let fp = f(t_s, &xp);
                 for i in 0..N {
-                    y[i] += a * k[i];
+                    jac[i][j] = (fp[i] - f0[i]) / d;
                 }
             }
-            y
+            jac
+        }
+    };
+    let dt = (FD_REL * t_s.abs().max(1.0)).min(h);
+    let dt = (t_s + dt) - t_s;
+    let ft = f(t_s + dt, x);
+    let mut dfdt = [0.0; N];
+    for i in 0..N {
+        dfdt[i] = (ft[i] - f0[i]) / dt;
+    }
+    // M = I − hγJ, factorised once.
+    let mut m = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
+            m[i][j] = -h * GAMMA * jac[i][j];
+        }
+        m[i][i] += 1.0;
+    }
+    let mut perm = [0usize; N];
+    if !lu_factor(&mut m, &mut perm) {
+        return StepResult {
+            x_end: [f64::NAN; N],
+            x_mid: [f64::NAN; N],
+            x_err: [f64::NAN; N],
         };
-        let plus = |c: &[f64; N]| {
-            let mut y = *x;
+    }
+    // γᵢ = Σ_j γ_ij (with the diagonal γ): the weights of h²·∂f/∂t.
+    let gam = [
+        GAMMA,
+        G21 + GAMMA,
+        G31 + G32 + GAMMA,
+        G41 + G42 + G43 + GAMMA,
+    ];
+    let alpha = [0.0, A21, A31 + A32, 1.0];
+    let h2 = h * h;
+    // Right-hand side h·fᵢ + h·J·gᵢ + γᵢ·h²·∂f/∂t.
+    let rhs = |fi: &[f64; N], jg: &[f64; N], gi: f64| {
+        let mut r = [0.0; N];
+        for i in 0..N {
+            r[i] = h * (fi[i] + jg[i]) + gi * h2 * dfdt[i];
+        }
+        r
+    };
+    let comb = |c: &[(f64, &[f64; N])]| {
+        let mut y = [0.0; N];
+        for (a, k) in c {
             for i in 0..N {
-                y[i] += c[i];
-            }
-            y
-        };
-        let k1 = lu_solve(&m, &perm, &rhs(&f0, &[0.0; N], gam[0]));
-        let f2 = f(t_s + alpha[1] * h, &plus(&comb(&[(A21, &k1)])));
-        let j2 = mat_vec(&jac, &comb(&[(G21, &k1)]));
-        let k2 = lu_solve(&m, &perm, &rhs(&f2, &j2, gam[1]));
-        let f3 = f(t_s + alpha[2] * h, &plus(&comb(&[(A31, &k1), (A32, &k2)])));
-        let j3 = mat_vec(&jac, &comb(&[(G31, &k1), (G32, &k2)]));
-        let k3 = lu_solve(&m, &perm, &rhs(&f3, &j3, gam[2]));
-        let f4 = f(t_s + h, &plus(&k3));
-        let j4 = mat_vec(&jac, &comb(&[(G41, &k1), (G42, &k2), (G43, &k3)]));
-        let k4 = lu_solve(&m, &perm, &rhs(&f4, &j4, gam[3]));
-        let ks = [&k1, &k2, &k3, &k4];
-        let mut x_end = *x;
-        let mut x_mid = *x;
-        let mut x_err = [0.0; N];
-        for (s, k) in ks.iter().enumerate() {
-            let be = B[s] - B_EMBEDDED[s];
-            for i in 0..N {
-                x_end[i] += B[s] * k[i];
-                x_mid[i] += 0.5 * B[s] * k[i];
-                x_err[i] += be * k[i];
+                y[i] += a * k[i];
             }
         }
-        StepResult {
-            x_end,
-            x_mid,
-            x_err,
+        y
+    };
+    let plus = |c: &[f64; N]| {
+        let mut y = *x;
+        for i in 0..N {
+            y[i] += c[i];
         }
+        y
+    };
+    let k1 = lu_solve(&m, &perm, &rhs(&f0, &[0.0; N], gam[0]));
+    let f2 = f(t_s + alpha[1] * h, &plus(&comb(&[(A21, &k1)])));
+    let j2 = mat_vec(&jac, &comb(&[(G21, &k1)]));
+    let k2 = lu_solve(&m, &perm, &rhs(&f2, &j2, gam[1]));
+    let f3 = f(t_s + alpha[2] * h, &plus(&comb(&[(A31, &k1), (A32, &k2)])));
+    let j3 = mat_vec(&jac, &comb(&[(G31, &k1), (G32, &k2)]));
+    let k3 = lu_solve(&m, &perm, &rhs(&f3, &j3, gam[2]));
+    let f4 = f(t_s + h, &plus(&k3));
+    let j4 = mat_vec(&jac, &comb(&[(G41, &k1), (G42, &k2), (G43, &k3)]));
+    let k4 = lu_solve(&m, &perm, &rhs(&f4, &j4, gam[3]));
+    let ks = [&k1, &k2, &k3, &k4];
+    let mut x_end = *x;
+    let mut x_mid = *x;
+    let mut x_err = [0.0; N];
+    for (s, k) in ks.iter().enumerate() {
+        let be = B[s] - B_EMBEDDED[s];
+        for i in 0..N {
+            x_end[i] += B[s] * k[i];
+            x_mid[i] += 0.5 * B[s] * k[i];
+            x_err[i] += be * k[i];
+        }
+    }
+    StepResult {
+        x_end,
+        x_mid,
+        x_err,
     }
 }
 
