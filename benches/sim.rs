@@ -1,10 +1,14 @@
-//! Simulation benchmarks: the paper's fan duty and a 1-hour road profile.
+//! Simulation benchmarks: the paper's fan duty, a 1-hour road profile and the 1-hour
+//! traction mission.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use motorsizer::catalog::Catalog;
 use motorsizer::sim::{
     DormandPrince45, FanLoopParams, FanRunOptions, LoadCycle, RandomRoadSettings, RoadProfile,
-    Tolerance, run_fan, run_fan_with,
+    Tolerance, TractionLoopParams, TractionLoopSettings, TractionRunOptions, run_fan, run_fan_with,
+    run_traction, run_traction_with,
 };
+use motorsizer::traction::{Gearbox, Vehicle};
 use std::hint::black_box;
 
 /// Start-up plus one full 460 s damper period, default step, no trace.
@@ -51,5 +55,50 @@ fn road_profile_hour(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, fan_paper_duty, road_profile_hour);
+/// The paper's traction case (EMRAX 268 MV CC, i = 10, c_rr 0.015, η 0.95) over a 1-hour
+/// Table 2 profile (grade changing every 5 s at ≤ 2 %/s, 5 km/h), from rest, no trace:
+/// default options (ROS34PW2, adaptive to `TRACTION_TOLERANCE`), and adaptive
+/// Dormand–Prince 5(4) for comparison (stability-bound by the 10 ms current loop).
+fn traction_mission_hour(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("catalogs/motors.csv");
+    let catalog = Catalog::load(&path).expect("catalog");
+    let motor = catalog.get("emrax-268-mv-cc").expect("paper motor");
+    let p = TractionLoopParams::from_motor(
+        motor,
+        Vehicle::paper_sweeper(),
+        Gearbox::paper_sweeper(),
+        &TractionLoopSettings::default(),
+    )
+    .expect("params");
+    let profile = RoadProfile::random(&RandomRoadSettings::default()).expect("profile");
+    let options = TractionRunOptions::default();
+    c.bench_function("traction_mission_1h_ros34pw2_adaptive", |b| {
+        b.iter(|| {
+            run_traction(black_box(&p), black_box(&profile), &options)
+                .unwrap()
+                .summary
+        })
+    });
+    let dp = TractionRunOptions {
+        adaptive: Some(Tolerance::default()),
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("traction_slow");
+    g.sample_size(10);
+    g.bench_function("traction_mission_1h_dp45_adaptive", |b| {
+        b.iter(|| {
+            run_traction_with(black_box(&p), black_box(&profile), &dp, &DormandPrince45)
+                .unwrap()
+                .summary
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    fan_paper_duty,
+    road_profile_hour,
+    traction_mission_hour
+);
 criterion_main!(benches);

@@ -26,7 +26,6 @@ use super::control::{FirstOrderLag, PiController, PiGains};
 use super::engine::{LoadCycle, PieceCursor, RunSpan, System, Tolerance, integrate};
 use super::integrator::{Integrator, Rk4};
 use super::{SimError, check_positive, default_step_s};
-use crate::PhysicsError;
 use crate::envelope::Envelope;
 use crate::fan::{FanDuty, FanLoad, accel_time_s};
 use crate::units::{rad_s_to_rpm, rpm_to_rad_s, w_to_kw};
@@ -213,19 +212,7 @@ impl FanLoopParams {
         // Eq. (8) of the paper ([`accel_time_s`]); M > k₁·ω_sp² and M finite were checked
         // above, so an error here can only come from a bad k₁ or J (also caught by
         // `validate`).
-        let t =
-            accel_time_s(self.inertia_kgm2, m, self.load.k_open, 0.0, w).map_err(|e| match e {
-                PhysicsError::Invalid {
-                    quantity,
-                    value,
-                    accepted,
-                } => SimError::Invalid {
-                    quantity,
-                    value,
-                    accepted,
-                },
-                other => SimError::Unreachable(other.to_string()),
-            })?;
+        let t = accel_time_s(self.inertia_kgm2, m, self.load.k_open, 0.0, w)?;
         Ok(1.1 * t)
     }
 }

@@ -34,6 +34,7 @@ pub mod engine;
 pub mod fan_loop;
 pub mod integrator;
 pub mod road_profile;
+pub mod traction_loop;
 
 pub use accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
 pub use control::{FirstOrderLag, PiController, PiGains};
@@ -46,6 +47,11 @@ pub use fan_loop::{
 };
 pub use integrator::{DormandPrince45, Euler, Integrator, Rk4, Ros34Pw2, StepResult};
 pub use road_profile::{GradeBand, RandomRoadSettings, RoadPoint, RoadProfile, Slot, table2_bands};
+pub use traction_loop::{
+    DEFAULT_SETTLE_S, TRACTION_TOLERANCE, TractionEnergy, TractionLoopParams, TractionLoopSettings,
+    TractionRun, TractionRunOptions, TractionTraceRow, run_traction, run_traction_with,
+    write_traction_trace_csv,
+};
 
 /// Ratio between the fastest time constant and the default step: `h = τ_min / 5`.
 pub const STEPS_PER_FASTEST_TIME_CONSTANT: f64 = 5.0;
@@ -135,6 +141,25 @@ pub enum SimError {
     /// Writing a trace failed.
     #[error("cannot write trace: {0}")]
     Write(#[source] csv::Error),
+}
+
+impl From<crate::PhysicsError> for SimError {
+    /// A physics-layer error met while setting up a run: `Invalid` and `Unreachable` keep
+    /// their meaning; a numeric-solver failure becomes `Unreachable` with its message.
+    fn from(e: crate::PhysicsError) -> Self {
+        match e {
+            crate::PhysicsError::Invalid {
+                quantity,
+                value,
+                accepted,
+            } => SimError::Invalid {
+                quantity,
+                value,
+                accepted,
+            },
+            other => SimError::Unreachable(other.to_string()),
+        }
+    }
 }
 
 impl SimError {

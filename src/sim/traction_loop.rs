@@ -1,0 +1,811 @@
+//! The closed-loop traction drive of section 2.2 of the paper (Figs. 3–4): the sweeper driven
+//! along a road profile by a speed-controlled motor with a torque limit, regeneration and
+//! friction brakes.
+//!
+//! *Model.* State x = [v, T, z]: vehicle speed v in m/s, motor torque T in N·m and the PI
+//! integral state z in N·m (motor-shaft torque units).
+//!
+//! - Eq. (1) of the paper with the equivalent mass ([`equivalent_mass_kg`]):
+//!   m_eq·dv/dt = F_t(T) − F_b − c_rr·m·g·cos α·s(v) − ½·ρ·A·c_d·v·|v| − m·g·sin α,
+//!   with F_t the traction force of eq. (2) extended to regeneration ([`traction_force_n`](crate::traction::traction_force_n):
+//!   T·i·η/r motoring, T·i/(η·r) regenerating) and F_b the friction-brake force (below);
+//! - PI speed control of v with back-calculation anti-windup: the total torque demand is
+//!   u = K_p·(v_ref − v) + z (N·m at the motor shaft);
+//! - the torque command is u clamped to the peak envelope at the present motor speed,
+//!   T* = clamp(u, ±T_pk(ω)), ω = v·i/r, in both directions (motoring and regenerating);
+//! - the motor with its inner current loop as one dominant time constant,
+//!   τ·dT/dt = T* − T ([`FirstOrderLag`]).
+//!
+//! *Brake model.* When the demand asks for more braking than the envelope allows
+//! (u < −T_pk(ω)), friction brakes supply the rest: F_b = min(F_t-equivalent of the surplus,
+//! F_b,max)·s(v), where the surplus −T_pk − u is converted to a wheel force as a regenerating
+//! torque would be (÷η, eq. (2)), so the total retarding force is what the controller asked
+//! for. Brakes act without lag (they only top up the motor) and are blended: the motor
+//! always regenerates as much as its envelope allows first. The anti-windup acts on the
+//! command actually applied (motor command plus brake, in shaft-torque units), so it winds
+//! back only while the motor is saturated forwards or the brakes are at F_b,max. Their
+//! energy ∫F_b·v dt is accounted separately ([`TractionEnergy::brake_j`]).
+//!
+//! *Standstill.* The rolling-resistance and brake forces carry the regularised sign
+//! s(v) = clamp(v/v_ε, −1, 1) (v_ε = [`TractionLoopParams::standstill_speed_m_s`], default
+//! 0.01 m/s) instead of sgn(v): near rest they act like stiff viscous damping, so they never
+//! push a stopped vehicle backwards (with sgn(0) = +1, as [`road_load`](crate::traction::road_load) takes for sizing,
+//! the rolling force would accelerate a vehicle at rest in reverse). For |v| ≥ v_ε the
+//! terms are exactly eq. (1)'s. Holding the vehicle at rest on a slope is the motor's job.
+//!
+//! *Assumptions.* Material point, no slip; constant gearbox efficiency by the sign of the
+//! torque (forward driving, as for eq. (2)); the rotor inertia enters through m_eq (as in
+//! [`equivalent_mass_kg`], η does not act on it); the envelope limit is symmetric in the
+//! torque sign; ideal speed measurement; electrical losses are not modelled here (shaft and
+//! wheel energies only).
+//!
+//! *Units.* SI inside; km/h, min⁻¹ and kW only in [`TractionTraceRow`].
+
+use serde::Serialize;
+
+use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
+use super::control::{FirstOrderLag, PiController, PiGains};
+use super::engine::{LoadCycle, RunSpan, System, Tolerance, integrate};
+use super::integrator::{Integrator, Ros34Pw2};
+use super::road_profile::{RoadPoint, RoadProfile};
+use super::{SimError, check_non_negative, check_positive, default_step_s};
+use crate::catalog::Motor;
+use crate::envelope::Envelope;
+use crate::traction::{
+    ForceMap, Gearbox, RoadAngle, RoadLoadModel, Vehicle, equivalent_mass_kg,
+    motor_torque_for_force_nm,
+};
+use crate::units::{m_s_to_kmh, rad_s_to_rpm, w_to_kw};
+
+/// Tuning and modelling choices of a traction loop that a motor catalog does not give.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionLoopSettings {
+    /// Current-loop time constant τ, s (> 0). Default 10 ms (not in the paper; the same as
+    /// the fan loop's).
+    pub lag_s: f64,
+    /// Symmetric-optimum ratio a = 1/(ω_c·τ) (> 1): the speed-loop crossover is
+    /// ω_c = 1/(a·τ). Default 4 (62° phase margin, ω_c = 25 rad/s at τ = 10 ms).
+    pub so_ratio: f64,
+    /// Back-calculation anti-windup on. Default `true`.
+    pub anti_windup: bool,
+    /// Largest friction-brake force at the wheels, N (≥ 0, may be ∞). `None`: the tyre–road
+    /// adhesion limit 0.8·m·g (dry asphalt).
+    pub max_brake_force_n: Option<f64>,
+    /// v_ε of the regularised sign at standstill, m/s (> 0). Default 0.01.
+    pub standstill_speed_m_s: f64,
+}
+
+impl Default for TractionLoopSettings {
+    fn default() -> Self {
+        TractionLoopSettings {
+            lag_s: 0.010,
+            so_ratio: 4.0,
+            anti_windup: true,
+            max_brake_force_n: None,
+            standstill_speed_m_s: 0.01,
+        }
+    }
+}
+
+/// Everything that defines a traction closed-loop run (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionLoopParams {
+    /// The vehicle (mass, resistances, wheel radius and inertia).
+    pub vehicle: Vehicle,
+    /// The gearbox between motor and wheels.
+    pub gearbox: Gearbox,
+    /// Motor rotor inertia (plus anything on the motor side), kg·m².
+    pub motor_inertia_kgm2: f64,
+    /// The torque limit: the motor's peak envelope (applied to both torque signs).
+    pub torque_limit: Envelope,
+    /// Continuous torque for "time above continuous torque", N·m (> 0, may be ∞).
+    pub cont_torque_nm: f64,
+    /// The torque lag (inner current loop), τ.
+    pub lag: FirstOrderLag,
+    /// The PI speed controller (gains in N·m per m/s and N·m per m).
+    pub controller: PiController,
+    /// Largest friction-brake force at the wheels, N (≥ 0, may be ∞).
+    pub max_brake_force_n: f64,
+    /// v_ε of the regularised sign at standstill, m/s (> 0).
+    pub standstill_speed_m_s: f64,
+}
+
+impl TractionLoopParams {
+    /// The speed-loop plant "inertia" J_v = m_eq·r/(i·η), N·m per (m/s²): the motor torque
+    /// that accelerates the vehicle at 1 m/s² (eq. (1)–(2) with the equivalent mass, motoring
+    /// side). It is the equivalent mass referred to the motor shaft, J_eq = m_eq·r²/i²
+    /// (kg·m²), divided by η and expressed per m/s of road speed (J_v = J_eq·(i/r)/η).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for an invalid vehicle, gearbox or inertia.
+    pub fn plant_inertia(
+        vehicle: &Vehicle,
+        gearbox: &Gearbox,
+        motor_inertia_kgm2: f64,
+    ) -> Result<f64, SimError> {
+        let m_eq = equivalent_mass_kg(vehicle, gearbox, motor_inertia_kgm2)?;
+        Ok(m_eq * vehicle.wheel_radius_m / (gearbox.ratio * gearbox.efficiency))
+    }
+
+    /// The tuning rule: [`PiGains::symmetric_optimum`] for the plant
+    /// v(s)/T(s) = 1/(J_v·s·(1 + τ·s)) with J_v from [`TractionLoopParams::plant_inertia`]
+    /// and ω_c = 1/(a·τ): K_p = J_v·ω_c (N·m per m/s), T_i = a²·τ, K_i = K_p/T_i, tracking
+    /// time T_t = T_i.
+    ///
+    /// *Assumptions.* Road-load damping (d(aero + rolling)/dv, about 10 N per m/s at
+    /// 5 km/h) is negligible next to the controller; the regenerating side has a plant gain
+    /// 1/η² higher (a slightly higher crossover, still within the margin).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for bad inputs or a ≤ 1.
+    pub fn tune(
+        vehicle: &Vehicle,
+        gearbox: &Gearbox,
+        motor_inertia_kgm2: f64,
+        lag_s: f64,
+        so_ratio: f64,
+    ) -> Result<PiGains, SimError> {
+        check_positive("lag_s", lag_s)?;
+        if !(so_ratio.is_finite() && so_ratio > 1.0) {
+            return Err(SimError::invalid(
+                "so_ratio",
+                so_ratio,
+                "a finite ratio a = 1/(w_c tau) > 1",
+            ));
+        }
+        let j_v = Self::plant_inertia(vehicle, gearbox, motor_inertia_kgm2)?;
+        PiGains::symmetric_optimum(j_v, lag_s, 1.0 / (so_ratio * lag_s))
+    }
+
+    /// The loop for `motor` in `vehicle` through `gearbox`: the peak envelope as the torque
+    /// limit, the continuous torque for the accumulators, the rotor inertia in m_eq, and the
+    /// PI tuned by [`TractionLoopParams::tune`] with `settings`.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] naming the first bad input.
+    pub fn from_motor(
+        motor: &Motor,
+        vehicle: Vehicle,
+        gearbox: Gearbox,
+        settings: &TractionLoopSettings,
+    ) -> Result<TractionLoopParams, SimError> {
+        let gains = Self::tune(
+            &vehicle,
+            &gearbox,
+            motor.rotor_inertia_kgm2,
+            settings.lag_s,
+            settings.so_ratio,
+        )?;
+        let p = TractionLoopParams {
+            vehicle,
+            gearbox,
+            motor_inertia_kgm2: motor.rotor_inertia_kgm2,
+            torque_limit: motor.peak_envelope(),
+            cont_torque_nm: motor.cont_torque_nm,
+            lag: FirstOrderLag {
+                tau_s: settings.lag_s,
+            },
+            controller: PiController {
+                gains,
+                anti_windup: settings.anti_windup,
+            },
+            max_brake_force_n: settings
+                .max_brake_force_n
+                .unwrap_or(0.8 * vehicle.weight_n()),
+            standstill_speed_m_s: settings.standstill_speed_m_s,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Check every field.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), SimError> {
+        equivalent_mass_kg(&self.vehicle, &self.gearbox, self.motor_inertia_kgm2)?;
+        let e = &self.torque_limit;
+        check_positive("torque_limit torque_nm", e.torque_nm)?;
+        check_positive("torque_limit corner_speed_rad_s", e.corner_speed_rad_s)?;
+        check_positive("torque_limit max_speed_rad_s", e.max_speed_rad_s)?;
+        if self.cont_torque_nm.is_nan() || self.cont_torque_nm <= 0.0 {
+            return Err(SimError::invalid(
+                "cont_torque_nm",
+                self.cont_torque_nm,
+                "a number > 0 (may be infinite)",
+            ));
+        }
+        check_positive("lag tau_s", self.lag.tau_s)?;
+        self.controller.gains.validate()?;
+        if self.max_brake_force_n.is_nan() || self.max_brake_force_n < 0.0 {
+            return Err(SimError::invalid(
+                "max_brake_force_n",
+                self.max_brake_force_n,
+                "a number >= 0 (may be infinite)",
+            ));
+        }
+        check_positive("standstill_speed_m_s", self.standstill_speed_m_s)
+    }
+
+    /// τ_min = min(τ, J_v/K_p, T_t): the current-loop lag, the inverse speed-loop crossover
+    /// and the anti-windup tracking time, s (the vehicle's own road-load time constant,
+    /// m_eq/(dF/dv) ≈ 500 s, is far slower). Infinite J_v (bad vehicle) gives τ.
+    pub fn fastest_time_constant_s(&self) -> f64 {
+        let j_v = Self::plant_inertia(&self.vehicle, &self.gearbox, self.motor_inertia_kgm2)
+            .unwrap_or(f64::INFINITY);
+        self.lag
+            .tau_s
+            .min(j_v / self.controller.gains.kp)
+            .min(self.controller.gains.tracking_time_s)
+    }
+
+    /// The default (fixed, or first adaptive) step h = τ_min/5, s ([`default_step_s`]).
+    pub fn default_step_s(&self) -> f64 {
+        default_step_s(self.fastest_time_constant_s())
+    }
+}
+
+/// The traction plant with its controller and brakes, as a [`System`] over [v, T, z].
+struct TractionSystem {
+    /// Eq. (1) road-load terms ([`crate::traction::road_load`]'s body).
+    road: RoadLoadModel,
+    /// Eq. (2) with regeneration ([`crate::traction::traction_force_n`]'s body).
+    force: ForceMap,
+    inv_m_eq: f64,
+    /// ω = v·(i/r).
+    shaft_per_speed: f64,
+    inv_tau: f64,
+    inv_tracking: f64,
+    inv_standstill: f64,
+    controller: PiController,
+    limit: Envelope,
+    max_brake_force_n: f64,
+}
+
+/// Everything observable at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TractionOutputs {
+    sample: OutputSample,
+    speed_m_s: f64,
+    torque_cmd_nm: f64,
+    /// Traction force F_t(T) at the wheels, N.
+    wheel_force_n: f64,
+    /// Friction-brake force magnitude, N (≥ 0).
+    brake_force_n: f64,
+    /// dv/dt, m/s².
+    accel_m_s2: f64,
+    /// dz/dt, N·m/s.
+    integral_rate: f64,
+    /// The regularised sign s(v).
+    direction: f64,
+}
+
+impl TractionSystem {
+    #[inline(always)]
+    fn outputs(&self, t_s: f64, x: &[f64; 3], u: &RoadPoint) -> TractionOutputs {
+        let (v, torque, z) = (x[0], x[1], x[2]);
+        let e = u.speed_m_s - v;
+        let w = v * self.shaft_per_speed;
+        let lim = self.limit.torque_at(w);
+        let g = self.controller.gains;
+        let demand = g.kp * e + z;
+        let cmd = demand.clamp(-lim, lim);
+        // Friction brakes take the braking demand beyond the envelope, converted to a wheel
+        // force as a regenerating torque would be (eq. (2), ÷η).
+        let surplus_nm = -lim - demand;
+        let (brake_n, applied) = if surplus_nm > 0.0 {
+            let wanted_n = -self.force.force_n(-surplus_nm);
+            if wanted_n > self.max_brake_force_n {
+                // Brakes at their limit: the applied demand is the motor's plus F_b,max in
+                // shaft-torque terms.
+                let b = self.max_brake_force_n;
+                (b, cmd - surplus_nm * (b / wanted_n))
+            } else {
+                (wanted_n, demand)
+            }
+        } else {
+            (0.0, cmd)
+        };
+        let direction = (v * self.inv_standstill).clamp(-1.0, 1.0);
+        let load = self
+            .road
+            .at(v, RoadAngle::from_grade_pct(u.grade_pct), 0.0, direction);
+        let wheel_force_n = self.force.force_n(torque);
+        // Eq. (1) of the paper with the equivalent mass and the brake force.
+        let accel = (wheel_force_n - brake_n * direction - load.total_n()) * self.inv_m_eq;
+        let integral_rate = if self.controller.anti_windup {
+            g.ki * e + (applied - demand) * self.inv_tracking
+        } else {
+            g.ki * e
+        };
+        TractionOutputs {
+            sample: OutputSample {
+                t_s,
+                torque_nm: torque,
+                shaft_speed_rad_s: w,
+                speed_error: e,
+                at_limit: demand.abs() > lim,
+            },
+            speed_m_s: v,
+            torque_cmd_nm: cmd,
+            wheel_force_n,
+            brake_force_n: brake_n,
+            accel_m_s2: accel,
+            integral_rate,
+            direction,
+        }
+    }
+}
+
+impl System<3> for TractionSystem {
+    type Input = RoadPoint;
+
+    #[inline]
+    fn derivative(&self, t_s: f64, x: &[f64; 3], u: &RoadPoint) -> [f64; 3] {
+        let o = self.outputs(t_s, x, u);
+        [
+            o.accel_m_s2,
+            // The lag rate of `FirstOrderLag::rate`, with the division hoisted.
+            (o.torque_cmd_nm - x[1]) * self.inv_tau,
+            o.integral_rate,
+        ]
+    }
+
+    /// ∂f/∂x of [`TractionSystem::outputs`], branch by branch (clamp side, brake active or at
+    /// its limit, constant-power envelope, regularised sign); one-sided at the kinks.
+    #[inline]
+    fn jacobian(&self, _t_s: f64, x: &[f64; 3], u: &RoadPoint) -> Option<[[f64; 3]; 3]> {
+        let (v, torque, z) = (x[0], x[1], x[2]);
+        let e = u.speed_m_s - v;
+        let w = v * self.shaft_per_speed;
+        let lim = self.limit.torque_at(w);
+        // Constant-power part: T_pk = P/|ω|, so dT_pk/dω = −T_pk/ω.
+        let dlim_dv = if lim > 0.0 && w.abs() > self.limit.corner_speed_rad_s {
+            -lim / w * self.shaft_per_speed
+        } else {
+            0.0
+        };
+        let g = self.controller.gains;
+        let demand = g.kp * e + z;
+        // Partial derivatives as (∂/∂v, ∂/∂z); nothing but the lag and the force depend on T.
+        let d_demand = (-g.kp, 1.0);
+        let d_cmd = if demand > lim {
+            (dlim_dv, 0.0)
+        } else if demand < -lim {
+            (-dlim_dv, 0.0)
+        } else {
+            d_demand
+        };
+        let surplus_nm = -lim - demand;
+        let (brake_n, d_brake, d_applied) = if surplus_nm > 0.0 {
+            let k_r = self.force.slope(-1.0);
+            let wanted_n = surplus_nm * k_r;
+            if wanted_n > self.max_brake_force_n {
+                (self.max_brake_force_n, (0.0, 0.0), d_cmd)
+            } else {
+                (wanted_n, ((g.kp - dlim_dv) * k_r, -k_r), d_demand)
+            }
+        } else {
+            (0.0, (0.0, 0.0), d_cmd)
+        };
+        let r = v * self.inv_standstill;
+        let (direction, d_dir) = if r.abs() < 1.0 {
+            (r, self.inv_standstill)
+        } else {
+            (r.signum(), 0.0)
+        };
+        let d_load = self
+            .road
+            .speed_slope(v, RoadAngle::from_grade_pct(u.grade_pct), d_dir);
+        let m = self.inv_m_eq;
+        let aw = if self.controller.anti_windup {
+            self.inv_tracking
+        } else {
+            0.0
+        };
+        Some([
+            [
+                -(d_brake.0 * direction + brake_n * d_dir + d_load) * m,
+                self.force.slope(torque) * m,
+                -d_brake.1 * direction * m,
+            ],
+            [
+                d_cmd.0 * self.inv_tau,
+                -self.inv_tau,
+                d_cmd.1 * self.inv_tau,
+            ],
+            [
+                -g.ki + aw * (d_applied.0 - d_demand.0),
+                0.0,
+                aw * (d_applied.1 - d_demand.1),
+            ],
+        ])
+    }
+}
+
+/// Default error tolerance of an adaptive traction run: rel = 3e-4, abs = 3e-4 (m/s, N·m),
+/// largest step 1 s. Within 0.1 % of a 1 ms RK4 run in peak torque, RMS torque and energy
+/// (tested in `tests/sim_traction.rs`; on the 1-hour paper mission the differences are
+/// below 1e-5).
+pub const TRACTION_TOLERANCE: Tolerance = Tolerance {
+    rel: 3e-4,
+    abs: 3e-4,
+    max_step_s: 1.0,
+};
+
+/// Default settle time before the largest speed error is taken, s (the 0 → 5 km/h start of
+/// the paper's case settles well within it).
+pub const DEFAULT_SETTLE_S: f64 = 5.0;
+
+/// Options of a traction run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TractionRunOptions {
+    /// Nominal step (fixed-step integrators) or first step (adaptive), s.
+    /// `None`: [`TractionLoopParams::default_step_s`].
+    pub step_s: Option<f64>,
+    /// Adaptive steps to this tolerance (used by adaptive integrators only). Default
+    /// `Some(TRACTION_TOLERANCE)`; `None`: fixed steps.
+    pub adaptive: Option<Tolerance>,
+    /// Keep a full trace (one row per step end, plus the start).
+    pub keep_trace: bool,
+    /// Statistics from this time on, s (`None`: the profile's start).
+    pub window_from_s: Option<f64>,
+    /// Largest speed error from this time on, s (`None`: start + [`DEFAULT_SETTLE_S`]).
+    pub settle_s: Option<f64>,
+    /// Speed at the start, m/s (≥ 0; `None`: 0, from rest). The drive starts holding the
+    /// vehicle: T = z = the static torque for the road load at that speed and grade
+    /// (clamped to the envelope), as if released from the parking brake with the drive
+    /// energised.
+    pub initial_speed_m_s: Option<f64>,
+}
+
+impl Default for TractionRunOptions {
+    fn default() -> Self {
+        TractionRunOptions {
+            step_s: None,
+            adaptive: Some(TRACTION_TOLERANCE),
+            keep_trace: false,
+            window_from_s: None,
+            settle_s: None,
+            initial_speed_m_s: None,
+        }
+    }
+}
+
+/// Energies of a traction run over the statistics window, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TractionEnergy {
+    /// Wheel energy while driving, ∫ max(F_t·v, 0) dt (≥ 0).
+    pub wheel_motoring_j: f64,
+    /// Wheel energy while regenerating, ∫ min(F_t·v, 0) dt (≤ 0).
+    pub wheel_regen_j: f64,
+    /// Energy dissipated by the friction brakes, ∫ F_b·|v| dt (≥ 0).
+    pub brake_j: f64,
+}
+
+impl TractionEnergy {
+    /// Net wheel energy from the motor, ∫ F_t·v dt.
+    pub fn wheel_net_j(&self) -> f64 {
+        self.wheel_motoring_j + self.wheel_regen_j
+    }
+}
+
+/// One trace row (the CSV columns, units in the names).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TractionTraceRow {
+    /// Time, s.
+    pub time_s: f64,
+    /// Road grade, %.
+    pub grade_pct: f64,
+    /// Speed reference, km/h.
+    pub speed_ref_kmh: f64,
+    /// Vehicle speed, km/h.
+    pub speed_kmh: f64,
+    /// Motor speed, min⁻¹.
+    pub motor_speed_rpm: f64,
+    /// Clamped torque command T*, N·m.
+    pub torque_cmd_nm: f64,
+    /// Motor torque, N·m.
+    pub torque_nm: f64,
+    /// Shaft power T·ω, kW.
+    pub power_kw: f64,
+}
+
+/// The result of a traction run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TractionRun {
+    /// Statistics over the window (speed error in m/s, shaft energies in J).
+    pub summary: RunSummary,
+    /// Wheel and brake energies over the window.
+    pub energy: TractionEnergy,
+    /// Largest friction-brake force, N.
+    pub peak_brake_force_n: f64,
+    /// Start and end time of the run, s.
+    pub span_s: (f64, f64),
+    /// Nominal (or first) step used, s.
+    pub step_s: f64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Final state [v m/s, T N·m, z N·m].
+    pub final_state: [f64; 3],
+    /// The trace, if asked for.
+    pub trace: Option<Vec<TractionTraceRow>>,
+}
+
+fn trace_row(o: &TractionOutputs, u: &RoadPoint) -> TractionTraceRow {
+    TractionTraceRow {
+        time_s: o.sample.t_s,
+        grade_pct: u.grade_pct,
+        speed_ref_kmh: m_s_to_kmh(u.speed_m_s),
+        speed_kmh: m_s_to_kmh(o.speed_m_s),
+        motor_speed_rpm: rad_s_to_rpm(o.sample.shaft_speed_rad_s),
+        torque_cmd_nm: o.torque_cmd_nm,
+        torque_nm: o.sample.torque_nm,
+        power_kw: w_to_kw(o.sample.torque_nm * o.sample.shaft_speed_rad_s),
+    }
+}
+
+#[inline(always)]
+fn simpson(h: f64, a: f64, m: f64, b: f64) -> f64 {
+    h / 6.0 * (a + 4.0 * m + b)
+}
+
+/// Run the traction closed loop with the default integrator, [`Ros34Pw2`] (adaptive to
+/// `options.adaptive`, by default [`TRACTION_TOLERANCE`]).
+///
+/// # Errors
+/// As [`run_traction_with`].
+pub fn run_traction(
+    params: &TractionLoopParams,
+    profile: &RoadProfile,
+    options: &TractionRunOptions,
+) -> Result<TractionRun, SimError> {
+    run_traction_with(params, profile, options, &Ros34Pw2)
+}
+
+/// Run the traction closed loop (see the module doc) over `profile` with the given
+/// integrator, from the profile's first point to its last.
+///
+/// Constant memory and no heap allocation in the step loop unless a trace is kept (the
+/// profile is cloned once for its cursor).
+///
+/// # Errors
+/// [`SimError::Invalid`] for bad parameters, options or an empty profile;
+/// [`SimError::Diverged`] if the state becomes non-finite, the adaptive step collapses, or
+/// the speed leaves the physical range (|v| above ten times the larger of the highest
+/// reference and the motor's top speed referred to the road).
+pub fn run_traction_with<I: Integrator>(
+    params: &TractionLoopParams,
+    profile: &RoadProfile,
+    options: &TractionRunOptions,
+    integrator: &I,
+) -> Result<TractionRun, SimError> {
+    params.validate()?;
+    let times = profile.times_s();
+    let (t0, t_end) = match (times.first(), times.last()) {
+        (Some(&a), Some(&b)) if b > a => (a, b),
+        _ => {
+            return Err(SimError::invalid(
+                "road profile length (points)",
+                times.len() as f64,
+                "a profile spanning a positive time",
+            ));
+        }
+    };
+    let step_s = options.step_s.unwrap_or_else(|| params.default_step_s());
+    check_positive("step_s", step_s)?;
+    let from_s = options.window_from_s.unwrap_or(t0);
+    if !(from_s.is_finite() && from_s >= t0 && from_s < t_end) {
+        return Err(SimError::invalid(
+            "window_from_s",
+            from_s,
+            "a time in [profile start, profile end) s",
+        ));
+    }
+    let settle_s = options.settle_s.unwrap_or(t0 + DEFAULT_SETTLE_S);
+    if settle_s.is_nan() {
+        return Err(SimError::invalid("settle_s", settle_s, "a time, s"));
+    }
+    let v0 = options.initial_speed_m_s.unwrap_or(0.0);
+    check_non_negative("initial_speed_m_s", v0)?;
+
+    let veh = params.vehicle;
+    let m_eq_kg = equivalent_mass_kg(&veh, &params.gearbox, params.motor_inertia_kgm2)?;
+    let system = TractionSystem {
+        road: RoadLoadModel::new(&veh, m_eq_kg),
+        force: ForceMap::new(&params.gearbox, veh.wheel_radius_m),
+        inv_m_eq: 1.0 / m_eq_kg,
+        shaft_per_speed: params.gearbox.ratio / veh.wheel_radius_m,
+        inv_tau: 1.0 / params.lag.tau_s,
+        inv_tracking: 1.0 / params.controller.gains.tracking_time_s,
+        inv_standstill: 1.0 / params.standstill_speed_m_s,
+        controller: params.controller,
+        limit: params.torque_limit,
+        max_brake_force_n: params.max_brake_force_n,
+    };
+    let mut road = profile.clone();
+    let u0 = road.value_at(t0, false);
+
+    // The drive holds the vehicle at the start: T = z = the static torque (inverse eq. (2))
+    // of the road load at v0 with the loop's own regularised rolling sign.
+    let hold_n = system
+        .road
+        .at(
+            v0,
+            RoadAngle::from_grade_pct(u0.grade_pct),
+            0.0,
+            (v0 * system.inv_standstill).clamp(-1.0, 1.0),
+        )
+        .total_n();
+    let lim0 = params.torque_limit.torque_at(v0 * system.shaft_per_speed);
+    let hold_nm =
+        motor_torque_for_force_nm(hold_n, &params.gearbox, veh.wheel_radius_m)?.clamp(-lim0, lim0);
+    let x0 = [v0, hold_nm, hold_nm];
+
+    // Divergence guard: far beyond anything the drive can reach.
+    let v_top = params.torque_limit.max_speed_rad_s / system.shaft_per_speed;
+    let v_ref_max = profile.speeds_m_s().iter().fold(0.0f64, |a, &b| a.max(b));
+    let v_bound = 10.0 * v_top.max(v_ref_max).max(1.0);
+
+    let mut acc = Accumulators::new(AccumulatorSettings {
+        from_s,
+        settle_s,
+        cont_torque_nm: params.cont_torque_nm,
+    });
+    let mut energy = TractionEnergy::default();
+    let mut peak_brake_force_n = 0.0f64;
+    let mut trace = if options.keep_trace {
+        let n = ((t_end - t0) / step_s) as usize;
+        let mut v = Vec::with_capacity(n.saturating_add(16).min(1 << 22));
+        v.push(trace_row(&system.outputs(t0, &x0, &u0), &u0));
+        Some(v)
+    } else {
+        None
+    };
+    let stops = [from_s];
+    let span = RunSpan {
+        t_start_s: t0,
+        t_end_s: t_end,
+        step_s,
+        stops_s: if from_s > t0 { &stops } else { &[] },
+        adaptive: options.adaptive,
+    };
+    let mut diverged_at: Option<(f64, f64)> = None;
+    // The end sample of one step is the start sample of the next unless the input jumped.
+    let mut prev: Option<(RoadPoint, TractionOutputs)> = None;
+    let stats = integrate(&system, &mut road, integrator, x0, &span, |s| {
+        let o0 = match prev.take() {
+            Some((u, o)) if u == s.u0 => o,
+            _ => system.outputs(s.t0_s, &s.x0, &s.u0),
+        };
+        let om = system.outputs(s.tm_s, &s.xm, &s.um);
+        let o1 = system.outputs(s.t1_s, &s.x1, &s.u1);
+        if s.tm_s >= from_s {
+            acc.add_step(&o0.sample, &om.sample, &o1.sample);
+            let h = s.t1_s - s.t0_s;
+            let pw = |o: &TractionOutputs| o.wheel_force_n * o.speed_m_s;
+            let pb = |o: &TractionOutputs| o.brake_force_n * o.direction * o.speed_m_s;
+            energy.wheel_motoring_j +=
+                simpson(h, pw(&o0).max(0.0), pw(&om).max(0.0), pw(&o1).max(0.0));
+            energy.wheel_regen_j +=
+                simpson(h, pw(&o0).min(0.0), pw(&om).min(0.0), pw(&o1).min(0.0));
+            energy.brake_j += simpson(h, pb(&o0), pb(&om), pb(&o1));
+            peak_brake_force_n = peak_brake_force_n
+                .max(o0.brake_force_n)
+                .max(om.brake_force_n)
+                .max(o1.brake_force_n);
+        }
+        if diverged_at.is_none() && s.x1[0].abs() > v_bound {
+            diverged_at = Some((s.t1_s, s.t1_s - s.t0_s));
+        }
+        if let Some(tr) = trace.as_mut() {
+            tr.push(trace_row(&o1, &s.u1));
+        }
+        prev = Some((s.u1, o1));
+    })?;
+    if let Some((time_s, step_s)) = diverged_at {
+        return Err(SimError::Diverged { time_s, step_s });
+    }
+    Ok(TractionRun {
+        summary: acc.summary(),
+        energy,
+        peak_brake_force_n,
+        span_s: (t0, t_end),
+        step_s,
+        steps: stats.steps,
+        final_state: stats.x_end,
+        trace,
+    })
+}
+
+/// Write a traction trace as CSV with a header row (columns as in [`TractionTraceRow`]:
+/// `time_s, grade_pct, speed_ref_kmh, speed_kmh, motor_speed_rpm, torque_cmd_nm, torque_nm,
+/// power_kw`).
+///
+/// # Errors
+/// [`SimError::Write`] if serialising or writing fails.
+pub fn write_traction_trace_csv<W: std::io::Write>(
+    rows: &[TractionTraceRow],
+    writer: W,
+) -> Result<(), SimError> {
+    let mut w = csv::Writer::from_writer(writer);
+    for r in rows {
+        w.serialize(r).map_err(SimError::Write)?;
+    }
+    w.flush()
+        .map_err(|e| SimError::Write(csv::Error::from(e)))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(max_brake_force_n: f64, anti_windup: bool) -> TractionSystem {
+        let veh = Vehicle::paper_sweeper();
+        let gbx = Gearbox::paper_sweeper();
+        let m_eq = equivalent_mass_kg(&veh, &gbx, 0.0922).unwrap();
+        let gains = TractionLoopParams::tune(&veh, &gbx, 0.0922, 0.01, 4.0).unwrap();
+        TractionSystem {
+            road: RoadLoadModel::new(&veh, m_eq),
+            force: ForceMap::new(&gbx, veh.wheel_radius_m),
+            inv_m_eq: 1.0 / m_eq,
+            shaft_per_speed: gbx.ratio / veh.wheel_radius_m,
+            inv_tau: 100.0,
+            inv_tracking: 1.0 / gains.tracking_time_s,
+            inv_standstill: 100.0,
+            controller: PiController { gains, anti_windup },
+            limit: Envelope {
+                torque_nm: 500.0,
+                corner_speed_rad_s: 400.0,
+                max_speed_rad_s: 470.0,
+            },
+            max_brake_force_n,
+        }
+    }
+
+    #[test]
+    fn analytic_jacobian_matches_central_differences() {
+        // States chosen off every kink: unsaturated, clamped high, clamped low with the
+        // brakes active and at their limit, inside the standstill band, on the
+        // constant-power part of the envelope, motoring and regenerating torque.
+        let u = RoadPoint {
+            speed_m_s: 1.4,
+            grade_pct: 12.0,
+        };
+        let cases = [
+            ([1.39, 300.0, 310.0], 1e9),
+            ([0.004, 50.0, 40.0], 1e9),
+            ([1.0, 480.0, 450.0], 1e9),
+            ([3.0, -200.0, -400.0], 1e9),
+            ([3.0, -200.0, -400.0], 500.0),
+            ([13.0, 150.0, 100.0], 1e9),
+            ([13.0, -150.0, -5000.0], 1e9),
+        ];
+        for aw in [true, false] {
+            for (x, brake) in cases {
+                let s = system(brake, aw);
+                let j = s.jacobian(0.0, &x, &u).unwrap();
+                for c in 0..3 {
+                    let d = 1e-6 * x[c].abs().max(1e-3);
+                    let (mut xp, mut xm) = (x, x);
+                    xp[c] += d;
+                    xm[c] -= d;
+                    let fp = s.derivative(0.0, &xp, &u);
+                    let fm = s.derivative(0.0, &xm, &u);
+                    for r in 0..3 {
+                        let fd = (fp[r] - fm[r]) / (2.0 * d);
+                        // Relative agreement plus the round-off of the difference quotient.
+                        let noise = 1e-13 * (fp[r].abs() + fm[r].abs()) / d;
+                        let tol = 1e-5 * fd.abs().max(j[r][c].abs()) + noise;
+                        assert!(
+                            (fd - j[r][c]).abs() <= tol,
+                            "x {x:?} brake {brake} aw {aw}: J[{r}][{c}] = {} vs {fd}",
+                            j[r][c]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
