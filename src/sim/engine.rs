@@ -35,7 +35,7 @@ pub trait System<const N: usize> {
     /// dx/dt at time `t_s`, state `x`, input `input`.
     fn derivative(&self, t_s: f64, x: &[f64; N], input: &Self::Input) -> [f64; N];
 
-    /// The Jacobian J[i][j] = ∂fᵢ/∂x_j of [`System::derivative`], if the system provides it
+    /// The Jacobian `J[i][j]` = ∂fᵢ/∂x_j of [`System::derivative`], if the system provides it
     /// analytically (used by linearly implicit integrators; `None`, the default, makes them
     /// fall back to finite differences).
     fn jacobian(&self, _t_s: f64, _x: &[f64; N], _input: &Self::Input) -> Option<[[f64; N]; N]> {

@@ -1,13 +1,14 @@
-//! Time-domain simulation engine: fixed-step integration over a small fixed-size state,
+//! Time-domain simulation engine: one-step integration over a small fixed-size state,
 //! piecewise load cycles whose switching instants are step boundaries, PI speed control with
 //! anti-windup, a first-order current-loop lag, constant-memory accumulators, random and
-//! user road-grade profiles, and the closed-loop centrifugal fan drive.
+//! user road-grade profiles, and the closed-loop fan and traction drives.
 //!
 //! Layout:
 //!
-//! - [`integrator`]: the [`Integrator`] trait, classical [`Rk4`] (the default, fixed step),
-//!   explicit [`Euler`] (a low-order reference for tests) and [`DormandPrince45`] (embedded
-//!   error estimate, for adaptive steps to a [`Tolerance`]);
+//! - [`integrator`]: the [`Integrator`] trait, classical [`Rk4`] (fixed step), explicit
+//!   [`Euler`] (a low-order reference for tests), [`DormandPrince45`] (embedded error
+//!   estimate, for adaptive steps to a [`Tolerance`]) and [`Ros34Pw2`] (linearly implicit,
+//!   L-stable, adaptive: for loops whose current-loop lag is stiff against the rest);
 //! - [`engine`]: the [`System`] and [`LoadCycle`] traits and the driver [`integrate`], which
 //!   shortens steps so that every breakpoint of the load cycle is a step boundary;
 //! - [`control`]: [`PiController`] (back-calculation anti-windup, switchable), [`FirstOrderLag`],
@@ -15,18 +16,21 @@
 //! - [`accumulators`]: peak / RMS torque, time above the continuous torque, speed error,
 //!   shaft energy and time at the limit, integrated with Simpson's rule per step;
 //! - [`road_profile`]: the paper's Table 2 random grade profile and CSV user profiles;
-//! - [`fan_loop`]: the closed-loop fan drive, eq. (7) with k switching per the damper duty.
-//!
-//! A traction loop plugs in the same way: state `[v, T, z]`, `LoadCycle` = a
-//! [`RoadProfile`], the same [`PiController`], [`FirstOrderLag`] and [`Accumulators`].
+//! - [`fan_loop`]: the closed-loop fan drive, eq. (7) with k switching per the damper duty;
+//! - [`traction_loop`]: the closed-loop traction drive, eq. (1)–(2) over a [`RoadProfile`]
+//!   with regeneration and friction brakes (state `[v, T, z]`).
 //!
 //! *Default step-size rule.* `h = τ_min / 5` ([`default_step_s`]), where τ_min is the fastest
-//! time constant of the closed loop (for the fan: the current-loop lag τ, the inverse
-//! speed-loop crossover J/K_p and the anti-windup tracking time; see
-//! [`FanLoopParams::fastest_time_constant_s`]). Every run accepts an explicit step instead,
-//! or adaptive steps with [`DormandPrince45`]: explicit methods stay bounded by stability
-//! (h ≲ 3τ), so on the paper's fan duty this takes ~25× fewer steps than RK4 at τ/5, with
-//! the same statistics to 0.1 % (tested against a 1 ms run).
+//! time constant of the closed loop (the current-loop lag τ, the inverse speed-loop crossover
+//! and the anti-windup tracking time; see [`FanLoopParams::fastest_time_constant_s`] and
+//! [`TractionLoopParams::fastest_time_constant_s`]). Every run accepts an explicit step
+//! instead, or adaptive steps, for which h is the first step tried. Explicit methods stay
+//! bounded by stability (h ≲ 3τ): on the paper's fan duty adaptive [`DormandPrince45`] takes
+//! ~25× fewer steps than RK4 at τ/5 (with few, long steady phases that is enough). The
+//! traction mission changes grade every 5 s for an hour, so there the default is
+//! [`Ros34Pw2`] adaptive to [`TRACTION_TOLERANCE`]: L-stable, its step follows the slow
+//! modes only (~12 k steps per hour instead of ~73 k for Dormand–Prince and 1.8 M for RK4 at
+//! τ/5), with the same statistics to 0.1 % of a 1 ms RK4 run (tested).
 
 pub mod accumulators;
 pub mod control;

@@ -7,8 +7,9 @@
 //!
 //! - Eq. (1) of the paper with the equivalent mass ([`equivalent_mass_kg`]):
 //!   m_eq·dv/dt = F_t(T) − F_b − c_rr·m·g·cos α·s(v) − ½·ρ·A·c_d·v·|v| − m·g·sin α,
-//!   with F_t the traction force of eq. (2) extended to regeneration ([`traction_force_n`](crate::traction::traction_force_n):
-//!   T·i·η/r motoring, T·i/(η·r) regenerating) and F_b the friction-brake force (below);
+//!   with F_t the traction force of eq. (2) extended to regeneration
+//!   ([`traction_force_n`](crate::traction::traction_force_n): T·i·η/r motoring,
+//!   T·i/(η·r) regenerating) and F_b the friction-brake force (below);
 //! - PI speed control of v with back-calculation anti-windup: the total torque demand is
 //!   u = K_p·(v_ref − v) + z (N·m at the motor shaft);
 //! - the torque command is u clamped to the peak envelope at the present motor speed,
@@ -29,8 +30,9 @@
 //! *Standstill.* The rolling-resistance and brake forces carry the regularised sign
 //! s(v) = clamp(v/v_ε, −1, 1) (v_ε = [`TractionLoopParams::standstill_speed_m_s`], default
 //! 0.01 m/s) instead of sgn(v): near rest they act like stiff viscous damping, so they never
-//! push a stopped vehicle backwards (with sgn(0) = +1, as [`road_load`](crate::traction::road_load) takes for sizing,
-//! the rolling force would accelerate a vehicle at rest in reverse). For |v| ≥ v_ε the
+//! push a stopped vehicle backwards (with sgn(0) = +1, as
+//! [`road_load`](fn@crate::traction::road_load) takes for sizing, the rolling force would
+//! accelerate a vehicle at rest in reverse). For |v| ≥ v_ε the
 //! terms are exactly eq. (1)'s. Holding the vehicle at rest on a slope is the motor's job.
 //!
 //! *Assumptions.* Material point, no slip; constant gearbox efficiency by the sign of the
@@ -247,7 +249,7 @@ impl TractionLoopParams {
 
 /// The traction plant with its controller and brakes, as a [`System`] over [v, T, z].
 struct TractionSystem {
-    /// Eq. (1) road-load terms ([`crate::traction::road_load`]'s body).
+    /// Eq. (1) road-load terms ([`road_load`](fn@crate::traction::road_load)'s body).
     road: RoadLoadModel,
     /// Eq. (2) with regeneration ([`crate::traction::traction_force_n`]'s body).
     force: ForceMap,

@@ -124,8 +124,8 @@ impl RoadAngle {
         }
     }
 
-    /// From a grade in percent, g = 100·tan α: cos α = 1/√(1 + (g/100)²), sin α = (g/100)·cos α
-    /// (one square root, no trigonometric call).
+    /// From a grade in percent, g = 100·tan α: cos α = 1/√(1 + (g/100)²),
+    /// sin α = (g/100)·cos α (one square root, no trigonometric call).
     #[inline]
     pub(crate) fn from_grade_pct(grade_pct: f64) -> RoadAngle {
         let t = 0.01 * grade_pct;
