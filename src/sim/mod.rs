@@ -29,7 +29,7 @@
 //! ~25× fewer steps than RK4 at τ/5 (with few, long steady phases that is enough). The
 //! traction mission changes grade every 5 s for an hour, so there the default is
 //! [`Ros34Pw2`] adaptive to [`TRACTION_TOLERANCE`]: L-stable, its step follows the slow
-//! modes only (~12 k steps per hour instead of ~73 k for Dormand–Prince and 1.8 M for RK4 at
+//! modes only (~9.5 k steps per hour instead of ~73 k for Dormand–Prince and 1.8 M for RK4 at
 //! τ/5), with the same statistics to 0.1 % of a 1 ms RK4 run (tested).
 
 pub mod accumulators;

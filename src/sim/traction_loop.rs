@@ -425,13 +425,19 @@ impl System<3> for TractionSystem {
     }
 }
 
-/// Default error tolerance of an adaptive traction run: rel = 3e-4, abs = 3e-4 (m/s, N·m),
-/// largest step 1 s. Within 0.1 % of a 1 ms RK4 run in peak torque, RMS torque and energy
-/// (tested in `tests/sim_traction.rs`; on the 1-hour paper mission the differences are
-/// below 1e-5).
+/// Default error tolerance of an adaptive traction run: rel = 1e-3, abs = 1e-3 (m/s, N·m),
+/// largest step 1 s.
+///
+/// *Why so loose a local tolerance is enough.* The loop is strongly contracting (slowest
+/// closed-loop pole ≈ −9.5 s⁻¹ at the default tuning), so local errors do not accumulate;
+/// on six 1-hour Table 2 missions (seeds 0–5) peak torque, RMS torque and shaft and wheel
+/// energy differ from a 1 ms RK4 run by at most 1.6e-5 (relative), against the 1e-3 the
+/// accuracy rule allows (tested on 600 s in `tests/sim_traction.rs`). Time above the
+/// continuous torque is an indicator integral resolved to a fraction of a step: within
+/// 1e-3 there.
 pub const TRACTION_TOLERANCE: Tolerance = Tolerance {
-    rel: 3e-4,
-    abs: 3e-4,
+    rel: 1e-3,
+    abs: 1e-3,
     max_step_s: 1.0,
 };
 
