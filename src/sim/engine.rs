@@ -34,6 +34,13 @@ pub trait System<const N: usize> {
 
     /// dx/dt at time `t_s`, state `x`, input `input`.
     fn derivative(&self, t_s: f64, x: &[f64; N], input: &Self::Input) -> [f64; N];
+
+    /// The Jacobian `J[i][j]` = ∂fᵢ/∂x_j of [`System::derivative`], if the system provides it
+    /// analytically (used by linearly implicit integrators; `None`, the default, makes them
+    /// fall back to finite differences).
+    fn jacobian(&self, _t_s: f64, _x: &[f64; N], _input: &Self::Input) -> Option<[[f64; N]; N]> {
+        None
+    }
 }
 
 /// A cursor over sorted breakpoints b₀ ≤ b₁ ≤ … ≤ b_{m−1}, which split the time axis into
@@ -231,6 +238,7 @@ where
             "finite values",
         ));
     }
+    let error_exponent = -1.0 / f64::from(I::EMBEDDED_ORDER + 1);
     let mut h_nom = match adaptive {
         Some(tol) => step_s.min(tol.max_step_s),
         None => step_s,
@@ -239,6 +247,12 @@ where
     let mut x = x0;
     let mut steps = 0u64;
     let mut stop_idx = 0usize;
+    // Adaptive restarts: the input has a kink or jump at a load breakpoint, so the long step
+    // carried over from a smooth piece is usually rejected there, several times. The first
+    // step after a breakpoint is therefore capped by the step the controller proposed after
+    // the previous breakpoint's first accepted step (learned, so it adapts both ways).
+    let mut restart_h: Option<f64> = None;
+    let mut after_break = false;
     while t < t_end_s {
         // Next hard boundary: end, next stop, next load breakpoint.
         while stop_idx < stops_s.len() && stops_s[stop_idx] <= t {
@@ -248,17 +262,24 @@ where
         if let Some(&s) = stops_s.get(stop_idx) {
             boundary = boundary.min(s);
         }
-        if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t) {
-            boundary = boundary.min(b);
+        let mut boundary_is_break = false;
+        if let Some(b) = load.next_breakpoint_after(t).filter(|&b| b > t)
+            && b <= boundary
+        {
+            boundary = b;
+            boundary_is_break = true;
+        }
+        if adaptive.is_some()
+            && after_break
+            && let Some(rh) = restart_h
+        {
+            h_nom = h_nom.min(rh);
         }
         let t0 = t;
         let u0 = load.value_at(t0, false);
-        let (t1, r) = loop {
-            let t1 = if boundary - (t0 + h_nom) <= 1e-6 * h_nom {
-                boundary
-            } else {
-                t0 + h_nom
-            };
+        let (t1, r, landed) = loop {
+            let landed = boundary - (t0 + h_nom) <= 1e-6 * h_nom;
+            let t1 = if landed { boundary } else { t0 + h_nom };
             let h = t1 - t0;
             let mut f = |ts: f64, xs: &[f64; N]| {
                 // Clamp into the step so rounding in t0 + h never leaks into the next piece.
@@ -266,25 +287,43 @@ where
                 let u = if tc > t0 { load.value_at(tc, true) } else { u0 };
                 system.derivative(tc, xs, &u)
             };
-            let r = integrator.step(&mut f, t0, &x, h);
+            // The Jacobian is only ever wanted at the step start (input u0).
+            let mut jac = |xs: &[f64; N]| system.jacobian(t0, xs, &u0);
+            let r = integrator.step_with_jacobian(&mut f, &mut jac, t0, &x, h);
             let Some(tol) = adaptive else {
-                break (t1, r);
+                break (t1, r, landed);
             };
             let mut err = 0.0f64;
             for ((x0i, x1i), ei) in x.iter().zip(&r.x_end).zip(&r.x_err) {
                 let scale = tol.abs + tol.rel * x0i.abs().max(x1i.abs());
-                err = err.max(ei.abs() / scale);
+                let q = ei.abs() / scale;
+                // A NaN estimate must win (f64::max would drop it).
+                if q.is_nan() || q > err {
+                    err = q;
+                }
             }
-            // Standard controller: h·0.9·err^(−1/5), growth within [0.2, 5].
-            let factor = if err > 0.0 {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+            // Standard controller: h·0.9·err^(−1/(q+1)) with q the embedded order (1/5 for
+            // Dormand–Prince), growth within [0.2, 5]; a non-finite estimate shrinks the step.
+            let factor = if !err.is_finite() {
+                0.2
+            } else if err > 0.0 {
+                let shrink = match I::EMBEDDED_ORDER {
+                    // err^(−1/3) without the cost of a general power (a hot path for
+                    // order-3 methods with cheap steps).
+                    2 => 1.0 / err.cbrt(),
+                    _ => err.powf(error_exponent),
+                };
+                (0.9 * shrink).clamp(0.2, 5.0)
             } else {
                 5.0
             };
             if err <= 1.0 {
                 // A step shortened to land on a boundary does not shrink the next one.
                 h_nom = (h_nom.max(h) * factor).min(tol.max_step_s);
-                break (t1, r);
+                if after_break {
+                    restart_h = Some(h_nom);
+                }
+                break (t1, r, landed);
             }
             h_nom = h * factor;
             if h_nom.is_nan() || h_nom <= 1e-12 * (1.0 + t0.abs()) {
@@ -316,6 +355,7 @@ where
         });
         x = r.x_end;
         t = t1;
+        after_break = boundary_is_break && landed;
         steps += 1;
         if steps as f64 > MAX_STEPS {
             return Err(SimError::invalid(
