@@ -4,8 +4,12 @@
 
 use crate::catalog::Motor;
 use crate::reference::fan_inertia_kgm2;
-use crate::sim::{FanLoopParams, FirstOrderLag, PiController, PiGains, SimError, TorqueLimit};
-use crate::study::Study;
+use crate::sim::{
+    FanLoopParams, FirstOrderLag, PiController, PiGains, RandomRoadSettings, RoadProfile, SimError,
+    TorqueLimit, TractionLoopParams, TractionLoopSettings,
+};
+use crate::study::{RoadSource, Study};
+use crate::traction::Gearbox;
 
 /// Errors of building or running a simulation.
 #[derive(Debug, thiserror::Error)]
@@ -59,4 +63,63 @@ pub fn fan_params(
     };
     params.validate()?;
     Ok(params)
+}
+
+/// The fan loop as [`fan_params`] with the damper duty's open fraction and period replaced
+/// (a sweep's design point).
+pub fn fan_params_with_duty(
+    study: &Study,
+    motor: Option<&Motor>,
+    set_point_rad_s: f64,
+    open_fraction: f64,
+    period_s: f64,
+) -> Result<FanLoopParams, SimulateError> {
+    let mut p = fan_params(study, motor, Some(set_point_rad_s))?;
+    p.duty.open_fraction = open_fraction;
+    p.duty.period_s = period_s;
+    p.validate()?;
+    Ok(p)
+}
+
+/// The traction closed loop of `study` for `motor` at gear ratio `ratio` (default: the
+/// study's gearbox ratio). The speed-loop bandwidth ω_c of the study sets the
+/// symmetric-optimum ratio a = 1/(ω_c·τ).
+pub fn traction_params(
+    study: &Study,
+    motor: &Motor,
+    ratio: Option<f64>,
+) -> Result<TractionLoopParams, SimulateError> {
+    let s = &study.simulation;
+    let settings = TractionLoopSettings {
+        lag_s: s.current_loop_time_constant_s,
+        so_ratio: 1.0 / (s.traction_speed_bandwidth_rad_s * s.current_loop_time_constant_s),
+        ..TractionLoopSettings::default()
+    };
+    let gearbox = Gearbox {
+        ratio: ratio.unwrap_or(study.gearbox.ratio),
+        efficiency: study.gearbox.efficiency,
+    };
+    Ok(TractionLoopParams::from_motor(
+        motor,
+        study.vehicle,
+        gearbox,
+        &settings,
+    )?)
+}
+
+/// The road profile of the study's traction mission for `seed` (the random profile of
+/// section 2.2 with this seed, or the study's user profile, for which the seed is unused).
+pub fn road_profile(study: &Study, seed: u64) -> Result<RoadProfile, SimulateError> {
+    match &study.simulation.road {
+        RoadSource::Random(settings) => Ok(RoadProfile::random(&RandomRoadSettings {
+            seed,
+            ..settings.clone()
+        })?),
+        RoadSource::Csv(path) => Ok(RoadProfile::from_csv_path(path)?),
+    }
+}
+
+/// The seed of road profile `k` (0-based) of the study: `sweep.seed + k`.
+pub fn profile_seed(study: &Study, k: u32) -> u64 {
+    study.sweep.seed.wrapping_add(u64::from(k))
 }

@@ -36,7 +36,12 @@ pub struct Check {
 
 impl Check {
     /// A check that `available ≥ required`.
-    pub fn at_least(name: &'static str, required: f64, available: f64, unit: &'static str) -> Check {
+    pub fn at_least(
+        name: &'static str,
+        required: f64,
+        available: f64,
+        unit: &'static str,
+    ) -> Check {
         Check {
             name,
             required,

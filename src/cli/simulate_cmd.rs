@@ -4,9 +4,13 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use motorsizer::catalog::{Catalog, Role};
-use motorsizer::output::{self, simulation::FanSimulation};
+use motorsizer::output::{
+    self,
+    simulation::{FanSimulation, TractionSimulation},
+};
 use motorsizer::reference::motor_for;
 use motorsizer::sim::{self, DormandPrince45, FanRunOptions, Rk4, Tolerance};
+use motorsizer::study::RoadSource;
 use motorsizer::study::Study;
 use motorsizer::units::rpm_to_rad_s;
 
@@ -66,9 +70,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Failure> {
     let catalog = Catalog::load(&study.catalog_path).map_err(Failure::bad_input)?;
     match args.drive {
         DriveArg::Fan => fan(&args, &study, &catalog),
-        DriveArg::Traction => Err(Failure::other(
-            "simulate --drive traction: the traction loop is not available yet",
-        )),
+        DriveArg::Traction => traction(&args, &study, &catalog),
     }
 }
 
@@ -125,6 +127,82 @@ fn fan(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(), Fail
         r.accumulated.rms_torque_nm,
         r.accumulated.duration_s,
         r.max_speed_error_rpm,
+        r.accumulated.energy_motoring_kwh,
+    );
+    println!("wrote {}", trace_path.display());
+    println!("wrote {}", summary_path.display());
+    Ok(())
+}
+
+fn traction(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(), Failure> {
+    let id = match (&args.motor, &study.traction.reference_motor) {
+        (Some(id), _) | (None, Some(id)) => id.clone(),
+        (None, None) => {
+            return Err(Failure::bad_input(
+                "simulate --drive traction: give --motor ID (the study names no \
+                 traction.reference_motor)",
+            ));
+        }
+    };
+    let key = if args.motor.is_some() {
+        "--motor"
+    } else {
+        "traction.reference_motor"
+    };
+    let motor = motor_for(catalog, key, &id, Role::Traction).map_err(Failure::bad_input)?;
+    let params =
+        motorsizer::simulate::traction_params(study, motor, args.ratio).map_err(Failure::other)?;
+    let seed = args
+        .seed
+        .unwrap_or_else(|| motorsizer::simulate::profile_seed(study, 0));
+    let profile = motorsizer::simulate::road_profile(study, seed).map_err(|e| match &e {
+        motorsizer::simulate::SimulateError::Sim(sim::SimError::BadRows { .. })
+        | motorsizer::simulate::SimulateError::Sim(sim::SimError::Io { .. }) => {
+            Failure::bad_input(e)
+        }
+        _ => Failure::other(e),
+    })?;
+    let mut options = sim::TractionRunOptions {
+        keep_trace: true,
+        ..sim::TractionRunOptions::default()
+    };
+    let (run, integrator) = match args.step_s {
+        Some(h) => {
+            options.step_s = Some(h);
+            options.adaptive = None;
+            (
+                sim::run_traction_with(&params, &profile, &options, &Rk4),
+                "rk4",
+            )
+        }
+        None => (sim::run_traction(&params, &profile, &options), "ros34pw2"),
+    };
+    let run = run.map_err(Failure::other)?;
+    let mut trace = Vec::new();
+    sim::write_traction_trace_csv(run.trace.as_deref().unwrap_or(&[]), &mut trace)
+        .map_err(Failure::other)?;
+    let trace_path = args.out.join("trace.csv");
+    output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
+    let seed_used = match study.simulation.road {
+        RoadSource::Random(_) => Some(seed),
+        RoadSource::Csv(_) => None,
+    };
+    let summary =
+        TractionSimulation::new(&study.name, &motor.id, seed_used, &params, &run, integrator);
+    let summary_path = args.out.join("summary.json");
+    output::write_json(&summary_path, &summary).map_err(Failure::other)?;
+    let r = &summary.results;
+    println!(
+        "traction {} at i = {}: {:.0} s mission, peak torque {:.1} N m at {:.1} s (rating {:.0} N m), \
+         RMS torque {:.1} N m, largest speed error {:.4} km/h, shaft energy {:.3} kWh",
+        motor.id,
+        params.gearbox.ratio,
+        summary.parameters.mission_s,
+        r.accumulated.peak_torque_nm,
+        r.accumulated.peak_torque_time_s,
+        r.peak_torque_rating_nm,
+        r.accumulated.rms_torque_nm,
+        r.max_speed_error_kmh,
         r.accumulated.energy_motoring_kwh,
     );
     println!("wrote {}", trace_path.display());

@@ -3,8 +3,8 @@
 
 use serde::Serialize;
 
-use crate::sim::{FanLoopParams, FanRun, RunSummary};
-use crate::units::{j_to_kwh, rad_s_to_rpm};
+use crate::sim::{FanLoopParams, FanRun, RunSummary, TractionLoopParams, TractionRun};
+use crate::units::{j_to_kwh, m_s_to_kmh, rad_s_to_rpm};
 
 /// The accumulators of a run, in output units.
 #[derive(Debug, Clone, Serialize)]
@@ -138,6 +138,105 @@ impl FanSimulation {
                 max_speed_error_rpm: rad_s_to_rpm(run.summary.max_speed_error),
                 startup_s: run.startup_s,
                 end_s: run.end_s,
+                steps: run.steps,
+            },
+        }
+    }
+}
+
+/// The parameters of a traction run.
+#[derive(Debug, Clone, Serialize)]
+pub struct TractionParameters {
+    /// Catalog motor.
+    pub motor_id: String,
+    /// Gear ratio.
+    pub gear_ratio: f64,
+    /// Gearbox efficiency.
+    pub gearbox_efficiency: f64,
+    /// Seed of the random road profile (absent for a user profile).
+    pub seed: Option<u64>,
+    /// Mission length.
+    pub mission_s: f64,
+    /// Current-loop time constant.
+    pub current_loop_time_constant_s: f64,
+    /// PI proportional gain, N·m per m/s.
+    pub kp_nm_per_m_s: f64,
+    /// PI integral gain, N·m per m.
+    pub ki_nm_per_m: f64,
+    /// Integrator used.
+    pub integrator: &'static str,
+    /// Nominal (or first) step.
+    pub step_s: f64,
+}
+
+/// The results of a traction run.
+#[derive(Debug, Clone, Serialize)]
+pub struct TractionResults {
+    /// Accumulators over the mission.
+    #[serde(flatten)]
+    pub accumulated: Accumulated,
+    /// Largest |speed error| after the start.
+    pub max_speed_error_kmh: f64,
+    /// Motor's peak torque rating.
+    pub peak_torque_rating_nm: f64,
+    /// Wheel energy while driving.
+    pub wheel_energy_motoring_kwh: f64,
+    /// Wheel energy while regenerating (≤ 0).
+    pub wheel_energy_regen_kwh: f64,
+    /// Energy dissipated by the friction brakes.
+    pub brake_energy_kwh: f64,
+    /// Largest friction-brake force.
+    pub peak_brake_force_n: f64,
+    /// Accepted steps.
+    pub steps: u64,
+}
+
+/// `summary.json` of `simulate --drive traction`.
+#[derive(Debug, Clone, Serialize)]
+pub struct TractionSimulation {
+    /// Study name.
+    pub study: String,
+    /// `"traction"`.
+    pub drive: &'static str,
+    /// Parameters used.
+    pub parameters: TractionParameters,
+    /// Results.
+    pub results: TractionResults,
+}
+
+impl TractionSimulation {
+    /// Builds the summary of a traction run.
+    pub fn new(
+        study: &str,
+        motor_id: &str,
+        seed: Option<u64>,
+        p: &TractionLoopParams,
+        run: &TractionRun,
+        integrator: &'static str,
+    ) -> TractionSimulation {
+        TractionSimulation {
+            study: study.to_string(),
+            drive: "traction",
+            parameters: TractionParameters {
+                motor_id: motor_id.to_string(),
+                gear_ratio: p.gearbox.ratio,
+                gearbox_efficiency: p.gearbox.efficiency,
+                seed,
+                mission_s: run.span_s.1 - run.span_s.0,
+                current_loop_time_constant_s: p.lag.tau_s,
+                kp_nm_per_m_s: p.controller.gains.kp,
+                ki_nm_per_m: p.controller.gains.ki,
+                integrator,
+                step_s: run.step_s,
+            },
+            results: TractionResults {
+                accumulated: Accumulated::of(&run.summary),
+                max_speed_error_kmh: m_s_to_kmh(run.summary.max_speed_error),
+                peak_torque_rating_nm: p.torque_limit.torque_nm,
+                wheel_energy_motoring_kwh: j_to_kwh(run.energy.wheel_motoring_j),
+                wheel_energy_regen_kwh: j_to_kwh(run.energy.wheel_regen_j),
+                brake_energy_kwh: j_to_kwh(run.energy.brake_j),
+                peak_brake_force_n: run.peak_brake_force_n,
                 steps: run.steps,
             },
         }

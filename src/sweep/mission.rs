@@ -59,7 +59,7 @@ pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
     let t_start = samples[0].t_s;
     let mut edge = t_start + window_s;
     let mut cur = Window::default();
-    let mut flush = |cur: &mut Window, out: &mut Vec<LoadSegment>| {
+    let flush = |cur: &mut Window, out: &mut Vec<LoadSegment>| {
         if cur.duration_s > 0.0 {
             out.push(LoadSegment::new(
                 cur.duration_s,
