@@ -53,7 +53,7 @@ fn add_piece(w: &mut Window, a: &Sample, b: &Sample, t0: f64, t1: f64) {
 /// each segment has the window's RMS torque and mean speed. The last window may be shorter.
 pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
     let mut out = Vec::new();
-    if samples.len() < 2 || !(window_s > 0.0) {
+    if samples.len() < 2 || window_s.is_nan() || window_s <= 0.0 {
         return out;
     }
     let t_start = samples[0].t_s;
