@@ -129,7 +129,7 @@ pub fn all_figures() -> Vec<Figure> {
     let (f7, f8) = figures::fig7_8(&fan_run()).expect("fig7_8");
     out.push(f7);
     out.push(f8);
-    out.push(figures::fig9(&s.hydraulic.scenario).expect("fig9"));
+    out.push(figures::fig9(s.hydraulic.reference_scenario()).expect("fig9"));
     out
 }
 
