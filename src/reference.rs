@@ -39,6 +39,14 @@ pub enum SizingError {
         /// The role needed.
         role: Role,
     },
+    /// A simulation could not be set up (e.g. a road profile file).
+    #[error("{context}: {message}")]
+    Simulation {
+        /// What was being set up.
+        context: String,
+        /// Cause.
+        message: String,
+    },
     /// A physics computation could not give a number.
     #[error("{context}: {source}")]
     Physics {

@@ -1,6 +1,7 @@
 //! Parametric sweeps over motor × gear ratio × fan set-point × duty: the design space, the
 //! parallel runner that streams results in design order, and the drive-set optimisation.
 
+pub mod evaluate;
 pub mod mission;
 pub mod runner;
 pub mod space;
