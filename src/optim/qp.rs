@@ -1,10 +1,14 @@
-//! Convex quadratic programs, as a thin adapter over clarabel, and a non-negative least-squares
-//! solver built on it.
+//! Convex quadratic (and exponential-cone) programs, as a thin adapter over clarabel, and a
+//! non-negative least-squares solver built on it.
 //!
 //! *Problem form* (clarabel's): minimise ½·xᵀPx + qᵀx subject to A·x + s = b, s ∈ K.
 //! Every constraint row is read as **s = b − a·x must lie in its cone**: a
 //! [`RowKind::Zero`] row means a·x = b, a [`RowKind::Nonnegative`] row means a·x ≤ b.
 //! To state x ≥ 0 write the row −x ≤ 0, i.e. coefficient −1 and right-hand side 0.
+//! Three rows added together by [`Qp::add_exp_cone`] form one exponential cone: with
+//! sᵣ = bᵣ − aᵣ·x for r = 1, 2, 3, the triple (s₁, s₂, s₃) must satisfy s₂·exp(s₁/s₂) ≤ s₃,
+//! s₂ > 0 (clarabel's `ExponentialConeT`, rows in that order). [`super::gp`] builds its
+//! geometric programs on this.
 //!
 //! The builder is row-wise with triplets (the pattern of good_lp's clarabel adapter): entries are
 //! collected as (row, column, value) and turned into CSC by clarabel's `new_from_triplets`, so no
@@ -39,7 +43,15 @@ pub struct Qp {
     /// Constraint entries (row, col, value); duplicates add up.
     a: Vec<(usize, usize, f64)>,
     b: Vec<f64>,
-    kinds: Vec<RowKind>,
+    /// One tag per row, in row order.
+    rows: Vec<RowTag>,
+}
+
+/// What cone a row belongs to. `Exp` rows always come in consecutive triples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RowTag {
+    Linear(RowKind),
+    Exp,
 }
 
 /// How the solve ended: our own copy of clarabel's status (verdict as data).
@@ -103,7 +115,7 @@ impl Qp {
             q: vec![0.0; n],
             a: Vec::new(),
             b: Vec::new(),
-            kinds: Vec::new(),
+            rows: Vec::new(),
         }
     }
 
@@ -134,13 +146,43 @@ impl Qp {
         kind: RowKind,
         rhs: f64,
     ) -> Result<(), OptimError> {
+        self.push_row(coeffs, RowTag::Linear(kind), rhs)
+    }
+
+    /// Appends three rows forming one exponential cone: with sᵣ = rhsᵣ − Σ coef·x[col], the
+    /// triple (s₁, s₂, s₃) must satisfy s₂·exp(s₁/s₂) ≤ s₃ with s₂ > 0 (see the module doc).
+    pub fn add_exp_cone(&mut self, rows: [(&[(usize, f64)], f64); 3]) -> Result<(), OptimError> {
+        for (coeffs, _) in rows {
+            for &(col, _) in coeffs {
+                self.check_col(col)?;
+            }
+        }
+        for (coeffs, rhs) in rows {
+            self.push_row(coeffs, RowTag::Exp, rhs)?;
+        }
+        Ok(())
+    }
+
+    /// Number of constraint rows so far.
+    pub fn rows(&self) -> usize {
+        self.b.len()
+    }
+
+    fn push_row(
+        &mut self,
+        coeffs: &[(usize, f64)],
+        tag: RowTag,
+        rhs: f64,
+    ) -> Result<(), OptimError> {
+        for &(col, _) in coeffs {
+            self.check_col(col)?;
+        }
         let row = self.b.len();
         for &(col, v) in coeffs {
-            self.check_col(col)?;
             self.a.push((row, col, v));
         }
         self.b.push(rhs);
-        self.kinds.push(kind);
+        self.rows.push(tag);
         Ok(())
     }
 
@@ -155,26 +197,35 @@ impl Qp {
         }
     }
 
-    /// The cones, one per run of consecutive rows of the same kind, in row order.
-    fn cones(&self) -> Vec<SupportedConeT<f64>> {
+    /// The cones in row order: one per run of consecutive linear rows of the same kind, one
+    /// `ExponentialConeT` per triple of exponential-cone rows.
+    pub(super) fn cones(&self) -> Vec<SupportedConeT<f64>> {
         let mut cones = Vec::new();
         let mut i = 0;
-        while i < self.kinds.len() {
-            let kind = self.kinds[i];
-            let mut len = 0;
-            while i + len < self.kinds.len() && self.kinds[i + len] == kind {
-                len += 1;
+        while i < self.rows.len() {
+            match self.rows[i] {
+                RowTag::Exp => {
+                    cones.push(SupportedConeT::ExponentialConeT());
+                    i += 3;
+                }
+                RowTag::Linear(kind) => {
+                    let mut len = 0;
+                    while i + len < self.rows.len() && self.rows[i + len] == RowTag::Linear(kind) {
+                        len += 1;
+                    }
+                    cones.push(match kind {
+                        RowKind::Zero => SupportedConeT::ZeroConeT(len),
+                        RowKind::Nonnegative => SupportedConeT::NonnegativeConeT(len),
+                    });
+                    i += len;
+                }
             }
-            cones.push(match kind {
-                RowKind::Zero => SupportedConeT::ZeroConeT(len),
-                RowKind::Nonnegative => SupportedConeT::NonnegativeConeT(len),
-            });
-            i += len;
         }
         cones
     }
 
-    fn matrices(&self) -> (CscMatrix<f64>, CscMatrix<f64>) {
+    /// P (upper triangle) and A as CSC matrices.
+    pub(super) fn matrices(&self) -> (CscMatrix<f64>, CscMatrix<f64>) {
         let (pi, pj, pv) = unzip3(&self.p);
         let p = CscMatrix::new_from_triplets(self.n, self.n, pi, pj, pv);
         let (ai, aj, av) = unzip3(&self.a);
@@ -421,6 +472,46 @@ mod tests {
         );
         assert_eq!(s.active, vec![1]);
         assert!((s.residual_norm - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn exp_cone_rows_are_grouped_in_row_order() {
+        // Rows: x0 ≤ 1 (linear), then the cone (x0, 1, e⁵), then x0 ≥ −9 (linear).
+        let mut qp = Qp::new(1);
+        qp.add_row(&[(0, 1.0)], RowKind::Nonnegative, 10.0).unwrap();
+        qp.add_exp_cone([(&[(0, -1.0)], 0.0), (&[], 1.0), (&[], 5f64.exp())])
+            .unwrap();
+        qp.add_row(&[(0, -1.0)], RowKind::Nonnegative, 9.0).unwrap();
+        let cones = qp.cones();
+        assert_eq!(cones.len(), 3);
+        assert!(matches!(cones[0], SupportedConeT::NonnegativeConeT(1)));
+        assert!(matches!(cones[1], SupportedConeT::ExponentialConeT()));
+        assert!(matches!(cones[2], SupportedConeT::NonnegativeConeT(1)));
+        let (_, a) = qp.matrices();
+        assert_eq!(a.m, 5);
+        assert_eq!(a.rowval, vec![0, 1, 4]);
+        assert_eq!(a.nzval, vec![1.0, -1.0, -1.0]);
+        // max x0 s.t. 1·exp(x0/1) ≤ e⁵: x0 = 5. (The 1e-12 QP defaults are tighter than an
+        // exponential cone reaches: clarabel then says AlmostSolved.)
+        qp.add_q(0, -1.0).unwrap();
+        let settings = QpSettings {
+            tol_gap: 1e-9,
+            tol_feas: 1e-9,
+            ..QpSettings::default()
+        };
+        let s = qp.solve(&settings).unwrap();
+        assert_eq!(s.status, QpStatus::Solved);
+        assert!((s.x[0] - 5.0).abs() < 1e-7, "{:?}", s.x);
+    }
+
+    #[test]
+    fn bad_exp_cone_index_adds_no_rows() {
+        let mut qp = Qp::new(1);
+        assert!(
+            qp.add_exp_cone([(&[(0, 1.0)], 0.0), (&[], 1.0), (&[(2, 1.0)], 0.0)])
+                .is_err()
+        );
+        assert_eq!(qp.rows(), 0);
     }
 
     #[test]
