@@ -1,9 +1,12 @@
 //! Optimisation adapters. Nothing outside this module names argmin or clarabel types.
 //!
 //! - [`scalar`]: one-dimensional root finding and bounded minimisation (argmin's Brent solvers).
-//! - [`qp`]: convex quadratic programs and non-negative least squares (clarabel).
+//! - [`qp`]: convex quadratic (and exponential-cone) programs and non-negative least squares
+//!   (clarabel).
+//! - [`gp`]: geometric programs in log space, as exponential-cone programs (clarabel).
 //! - [`pareto`]: two-objective Pareto fronts and the front of sums.
 
+pub mod gp;
 pub mod pareto;
 pub mod qp;
 pub mod scalar;

@@ -163,6 +163,12 @@ impl Qp {
         Ok(())
     }
 
+    /// The right-hand sides b, one per row.
+    #[cfg(test)]
+    pub(super) fn rhs(&self) -> &[f64] {
+        &self.b
+    }
+
     /// Number of constraint rows so far.
     pub fn rows(&self) -> usize {
         self.b.len()
