@@ -22,6 +22,8 @@
 //! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
 //! - [`sweep`]: the parallel design sweeps;
 //! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
+//! - [`bound`]: the convex lower bound: catalog scaling laws and the lightest ideal scalable
+//!   motors as geometric programs;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel).
 //!
 //! The library never prints; the `motorsizer` binary does.
@@ -29,6 +31,7 @@
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod bound;
 pub mod catalog;
 pub mod duty;
 pub mod envelope;
