@@ -585,27 +585,51 @@ impl TractionProblem {
         Posynomial::new(terms)
     }
 
-    /// The GP: variables (T, i), the constraints of the module doc as monomials ≤ 1.
-    pub fn gp(&self) -> Result<Gp, BoundError> {
+    /// The inequality constraints of the module doc as named monomials m(T, i) ≤ 1 in the
+    /// variables (T, i) = (0, 1), each written `required / available`.
+    fn monomials(&self) -> [(&'static str, Monomial); 7] {
         let l = &self.laws;
         let (eta, r) = (self.efficiency, self.wheel_radius_m);
-        let mut gp = Gp::new(2, self.objective())?;
+        // F·r/(η·c) · T⁻¹·i⁻¹ ≤ 1  ⇔  η·c·T·i/r ≥ F
         let torque_ratio =
             |force_n: f64, c: f64| mono(force_n * r / (eta * c), &[(T, -1.0), (I, -1.0)]);
+        // need/(η·p) · T^(−π) ≤ 1  ⇔  η·p·T^π ≥ need
         let power =
             |need_w: f64, law: PowerLaw| mono(need_w / (eta * law.coeff), &[(T, -law.exponent)]);
         let (vc, vt) = (self.cleaning_speed_m_s, self.top_speed_m_s);
         let s = l.max_speed_rad_s;
-        for m in [
-            torque_ratio(self.cont_force_n, 1.0),
-            torque_ratio(self.peak_force_n, l.peak_ratio),
-            torque_ratio(self.top_force_n, 1.0),
-            power(self.cont_force_n * vc, l.cont_power_w),
-            power(self.peak_force_n * vc, l.peak_power_w),
-            power(self.top_force_n * vt, l.cont_power_w),
+        [
+            ("cont_grade_torque", torque_ratio(self.cont_force_n, 1.0)),
+            (
+                "peak_grade_torque",
+                torque_ratio(self.peak_force_n, l.peak_ratio),
+            ),
+            ("top_speed_torque", torque_ratio(self.top_force_n, 1.0)),
+            (
+                "cont_grade_power",
+                power(self.cont_force_n * vc, l.cont_power_w),
+            ),
+            (
+                "peak_grade_power",
+                power(self.peak_force_n * vc, l.peak_power_w),
+            ),
+            (
+                "top_speed_power",
+                power(self.top_force_n * vt, l.cont_power_w),
+            ),
             // v_top·i/r ≤ b·T^e  ⇔  (v_top/(r·b))·T^(−e)·i ≤ 1
-            mono(vt / (r * s.coeff), &[(T, -s.exponent), (I, 1.0)]),
-        ] {
+            (
+                "top_speed_motor_speed",
+                mono(vt / (r * s.coeff), &[(T, -s.exponent), (I, 1.0)]),
+            ),
+        ]
+    }
+
+    /// The GP: variables (T, i), the constraints of the module doc as monomials ≤ 1 and the
+    /// ratio range (an equality if it is a single ratio).
+    pub fn gp(&self) -> Result<Gp, BoundError> {
+        let mut gp = Gp::new(2, self.objective())?;
+        for (_, m) in self.monomials() {
             gp.add_le_one(m.into())?;
         }
         let (lo, hi) = self.ratio_range;
@@ -897,4 +921,110 @@ pub fn lower_bound_with(
         hydraulic,
         total_mass_kg,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn problem() -> TractionProblem {
+        TractionProblem {
+            laws: MotorLaws {
+                mass_kg: PowerLaw {
+                    coeff: 0.1,
+                    exponent: 1.0,
+                },
+                max_speed_rad_s: PowerLaw {
+                    coeff: 2000.0,
+                    exponent: -0.2,
+                },
+                cont_power_w: PowerLaw {
+                    coeff: 3000.0,
+                    exponent: 0.6,
+                },
+                peak_power_w: PowerLaw {
+                    coeff: 6000.0,
+                    exponent: 0.62,
+                },
+                peak_ratio: 2.2,
+            },
+            efficiency: 0.95,
+            wheel_radius_m: 0.317,
+            cont_force_n: 7200.0,
+            peak_force_n: 13300.0,
+            cleaning_speed_m_s: 1.39,
+            top_force_n: 850.0,
+            top_speed_m_s: 13.9,
+            ratio_range: (4.0, 20.0),
+            gearbox_mass: None,
+        }
+    }
+
+    #[test]
+    fn each_monomial_is_required_over_available() {
+        let p = problem();
+        let l = p.laws;
+        let (eta, r) = (p.efficiency, p.wheel_radius_m);
+        for (t, i) in [(50.0, 5.0), (240.0, 10.0), (400.0, 17.0)] {
+            let x = [t, i];
+            let f = |torque: f64| eta * torque * i / r;
+            let expected = [
+                p.cont_force_n / f(t),
+                p.peak_force_n / f(l.peak_ratio * t),
+                p.top_force_n / f(t),
+                p.cont_force_n * p.cleaning_speed_m_s / (eta * l.cont_power_w.eval(t)),
+                p.peak_force_n * p.cleaning_speed_m_s / (eta * l.peak_power_w.eval(t)),
+                p.top_force_n * p.top_speed_m_s / (eta * l.cont_power_w.eval(t)),
+                (p.top_speed_m_s * i / r) / l.max_speed_rad_s.eval(t),
+            ];
+            for ((name, m), e) in p.monomials().iter().zip(expected) {
+                let v = m.eval(&x);
+                assert!(
+                    (v - e).abs() <= 1e-12 * e,
+                    "{name} at ({t}, {i}): {v} vs {e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn objective_falls_back_to_torque_when_mass_is_flat() {
+        let mut p = problem();
+        p.laws.mass_kg.exponent = 0.0;
+        let o = p.objective();
+        assert_eq!(o.terms.len(), 1);
+        assert_eq!(o.terms[0].exponents, vec![(T, 1.0)]);
+        p.gearbox_mass = Some(GearboxMassLaw {
+            coeff_kg: 0.05,
+            ratio_exponent: 1.0,
+            torque_exponent: 1.0,
+        });
+        let o = p.objective();
+        assert_eq!(o.terms.len(), 2);
+        assert!(o.terms[0].exponents.is_empty());
+        assert!((p.mass_kg(100.0, 10.0) - (0.1 + 50.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn too_few_distinct_torques_is_an_error() {
+        let cat = Catalog::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/catalogs/motors.csv"
+        )))
+        .unwrap();
+        let same: Vec<&Motor> = cat
+            .motors()
+            .iter()
+            .filter(|m| m.id.starts_with("emrax-268") && m.cooling == Cooling::Liquid)
+            .collect();
+        assert_eq!(same.len(), 3);
+        let e = fit_scaling_laws(Role::Traction, Some(Cooling::Liquid), &same).unwrap_err();
+        assert!(
+            matches!(e, BoundError::TooFewMotors { count: 1, .. }),
+            "{e}"
+        );
+        // Four air+liquid traction variants of two motors get no group of their own.
+        let laws = role_scaling_laws(&cat, Role::Traction).unwrap();
+        assert!(laws.iter().all(|l| l.cooling != Some(Cooling::Combined)));
+    }
 }
