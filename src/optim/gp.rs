@@ -32,7 +32,7 @@
 use super::OptimError;
 use super::qp::{Qp, QpSettings, QpStatus, RowKind};
 
-/// A monomial c·Π x[j]^a_j (c > 0).
+/// A monomial `c·Π x[j]^a_j` (c > 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Monomial {
     /// Coefficient c > 0.
@@ -42,7 +42,7 @@ pub struct Monomial {
 }
 
 impl Monomial {
-    /// c·Π x[j]^a_j.
+    /// `c·Π x[j]^a_j`.
     pub fn new(coeff: f64, exponents: &[(usize, f64)]) -> Monomial {
         Monomial {
             coeff,

@@ -149,7 +149,7 @@ impl Qp {
         self.push_row(coeffs, RowTag::Linear(kind), rhs)
     }
 
-    /// Appends three rows forming one exponential cone: with sᵣ = rhsᵣ − Σ coef·x[col], the
+    /// Appends three rows forming one exponential cone: with `sᵣ = rhsᵣ − Σ coef·x[col]`, the
     /// triple (s₁, s₂, s₃) must satisfy s₂·exp(s₁/s₂) ≤ s₃ with s₂ > 0 (see the module doc).
     pub fn add_exp_cone(&mut self, rows: [(&[(usize, f64)], f64); 3]) -> Result<(), OptimError> {
         for (coeffs, _) in rows {
