@@ -24,12 +24,16 @@
 //! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts;
 //! - [`plots`]: SVG figures (Figs. 1–9 and the design plots); [`report`]: the HTML report page.
+//! - [`bound`]: the convex lower bound: catalog scaling laws and the lightest ideal scalable
+//!   motors as geometric programs;
+//! - [`optim`]: adapters over the solver crates (argmin, clarabel).
 //!
 //! The library never prints; the `motorsizer` binary does.
 
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod bound;
 pub mod catalog;
 pub mod check;
 pub mod duty;
