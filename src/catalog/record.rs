@@ -280,6 +280,22 @@ impl Problems {
         raw.to_owned()
     }
 
+    /// Checks that a valid positive value converted to SI (`si`) is still finite and > 0.
+    fn converted(&mut self, column: &str, raw: &str, si: f64) -> f64 {
+        if !(si.is_finite() && si > 0.0) {
+            self.push(
+                column,
+                raw,
+                FieldProblemKind::OutOfRange {
+                    expected: format!(
+                        "a number > 0 that stays finite and > 0 in SI units (here {si:e})"
+                    ),
+                },
+            );
+        }
+        si
+    }
+
     /// Checks `lower <= value` where both are already valid numbers of two columns.
     fn at_least(
         &mut self,
@@ -475,6 +491,13 @@ impl TryFrom<MotorRecord> for Motor {
         else {
             return Err(RecordError { problems: p.0 });
         };
+        // The conversions to SI must neither overflow (`1e306` kW) nor round a tiny positive
+        // value down to zero (`5e-324` min⁻¹ or %).
+        let base_w = p.converted("base_speed_rpm", &r.base_speed_rpm, rpm_to_rad_s(base_n));
+        let max_w = p.converted("max_speed_rpm", &r.max_speed_rpm, rpm_to_rad_s(max_n));
+        let cont_w = p.converted("cont_power_kw", &r.cont_power_kw, kw_to_w(cont_p));
+        let peak_w = p.converted("peak_power_kw", &r.peak_power_kw, kw_to_w(peak_p));
+        let eff = p.converted("peak_eff_pct", &r.peak_eff_pct, eff / 100.0);
         if !p.0.is_empty() || roles.is_empty() {
             return Err(RecordError { problems: p.0 });
         }
@@ -490,12 +513,12 @@ impl TryFrom<MotorRecord> for Motor {
             cont_torque_nm: cont_t,
             peak_torque_nm: peak_t,
             peak_duration_s: peak_dur,
-            base_speed_rad_s: rpm_to_rad_s(base_n),
-            max_speed_rad_s: rpm_to_rad_s(max_n),
-            cont_power_w: kw_to_w(cont_p),
-            peak_power_w: kw_to_w(peak_p),
+            base_speed_rad_s: base_w,
+            max_speed_rad_s: max_w,
+            cont_power_w: cont_w,
+            peak_power_w: peak_w,
             dc_voltage_v: volt,
-            peak_efficiency: eff / 100.0,
+            peak_efficiency: eff,
             rotor_inertia_kgm2: inertia,
             thermal_time_const_s: tau,
             max_winding_temp_c: t_max,
@@ -617,6 +640,30 @@ mod tests {
         assert_eq!(
             ps[0].to_string(),
             r#"column mass_kg: value "-3" is out of range: expected a number > 0"#
+        );
+    }
+
+    #[test]
+    fn conversions_to_si_neither_overflow_nor_underflow() {
+        let mut r = good();
+        r.base_speed_rpm = "5e-324".into();
+        r.peak_eff_pct = "2.5e-323".into();
+        r.cont_power_kw = "1e306".into();
+        r.peak_power_kw = "1e307".into();
+        let ps = problems(r);
+        assert_eq!(
+            columns(&ps),
+            [
+                "base_speed_rpm",
+                "cont_power_kw",
+                "peak_power_kw",
+                "peak_eff_pct"
+            ]
+        );
+        assert!(
+            ps[0]
+                .to_string()
+                .contains("stays finite and > 0 in SI units")
         );
     }
 
