@@ -131,10 +131,13 @@ impl fmt::Display for ProblemList<'_> {
 
 fn parse_cell(col: usize, s: &str) -> Option<f64> {
     let v: f64 = s.parse().ok()?;
+    // The speed and efficiency are checked after their conversion too, so that a tiny positive
+    // value (`5e-324`) does not become 0 rad/s or an efficiency of 0.
     let ok = v.is_finite()
         && match col {
-            0 | 1 => v > 0.0,
-            _ => v > 0.0 && v < 100.0,
+            0 => rpm_to_rad_s(v).is_finite() && rpm_to_rad_s(v) > 0.0,
+            1 => v > 0.0,
+            _ => v / 100.0 > 0.0 && v < 100.0,
         };
     ok.then_some(v)
 }
@@ -239,11 +242,24 @@ impl EfficiencyMap {
                 }
             }
             if ok {
-                points.push(MapPoint {
+                let point = MapPoint {
                     speed_rad_s: rpm_to_rad_s(v[0]),
                     torque_nm: v[1],
                     efficiency: v[2] / 100.0,
-                });
+                };
+                // Each cell in range can still give an infinite power or loss (1e308 N·m at
+                // 1e308 min⁻¹, or an efficiency of 1e-320 %), which the fit cannot use.
+                let loss_w = point.loss_w();
+                if loss_w.is_finite() {
+                    points.push(point);
+                } else {
+                    problems.push(MapProblem {
+                        line,
+                        column: "(row)".into(),
+                        value: format!("implied loss {loss_w} W"),
+                        accepted: "a point whose power and loss T·ω·(1/η − 1) are finite",
+                    });
+                }
             }
         }
         if !problems.is_empty() {
@@ -342,6 +358,20 @@ mod tests {
         ] {
             let e = EfficiencyMap::from_reader("h.csv", text.as_bytes()).unwrap_err();
             assert!(e.to_string().contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn values_that_vanish_in_si_are_rejected() {
+        let text = "speed_rpm,torque_nm,efficiency_pct\n5e-324,10,90\n1000,10,2.5e-323\n\
+                    1e300,1e300,90\n1000,10,1e-320\n";
+        let e = EfficiencyMap::from_reader("m.csv", text.as_bytes()).unwrap_err();
+        match e {
+            MapError::BadRows { problems, .. } => {
+                let cols: Vec<_> = problems.iter().map(|p| p.column.as_str()).collect();
+                assert_eq!(cols, ["speed_rpm", "efficiency_pct", "(row)", "(row)"]);
+            }
+            other => panic!("{other}"),
         }
     }
 
