@@ -62,6 +62,8 @@ enum Range {
     PositiveFraction,
     /// [lo, hi]
     Between(f64, f64),
+    /// (lo, hi]
+    AboveUpTo(f64, f64),
 }
 
 impl Range {
@@ -73,6 +75,7 @@ impl Range {
                 Range::Fraction => (0.0..=1.0).contains(&v),
                 Range::PositiveFraction => v > 0.0 && v <= 1.0,
                 Range::Between(lo, hi) => (lo..=hi).contains(&v),
+                Range::AboveUpTo(lo, hi) => v > lo && v <= hi,
             }
     }
 
@@ -83,6 +86,7 @@ impl Range {
             Range::Fraction => "a number in [0, 1]".into(),
             Range::PositiveFraction => "a number in (0, 1]".into(),
             Range::Between(lo, hi) => format!("a number in [{lo}, {hi}]"),
+            Range::AboveUpTo(lo, hi) => format!("a number in ({lo}, {hi}]"),
         }
     }
 }
@@ -121,6 +125,29 @@ impl<'a> Checker<'a> {
             self.push(n.span(), key, format!("{v}"), range.describe());
             f64::NAN
         }
+    }
+
+    /// As [`Checker::num`], then converted to SI by `to_si`; the conversion must neither
+    /// overflow (`1e308` kW) nor round a non-zero value to zero (`5e-324` min⁻¹).
+    fn num_si(&mut self, key: &str, n: &Num, range: Range, to_si: fn(f64) -> f64) -> f64 {
+        let v = self.num(key, n, range);
+        if v.is_nan() {
+            return v;
+        }
+        let si = to_si(v);
+        if !(si.is_finite() && (si > 0.0 || v <= 0.0)) {
+            self.push(
+                n.span(),
+                key,
+                format!("{v}"),
+                format!(
+                    "{} that stays finite and non-zero in SI units (here {si:e})",
+                    range.describe()
+                ),
+            );
+            return f64::NAN;
+        }
+        si
     }
 
     fn opt(&mut self, key: &str, n: &Option<Num>, range: Range, default: f64) -> f64 {
@@ -267,16 +294,18 @@ pub(super) fn study(
     let requirements = Requirements {
         cont_grade_rad: grade_pct_to_rad(grade_cont_pct),
         peak_grade_rad: grade_pct_to_rad(grade_peak_pct),
-        cleaning_speed_m_s: kmh_to_m_s(c.num(
+        cleaning_speed_m_s: c.num_si(
             "requirements.cleaning_speed_kmh",
             &r.cleaning_speed_kmh,
             Range::Positive,
-        )),
-        top_speed_m_s: kmh_to_m_s(c.num(
+            kmh_to_m_s,
+        ),
+        top_speed_m_s: c.num_si(
             "requirements.top_speed_kmh",
             &r.top_speed_kmh,
             Range::Positive,
-        )),
+            kmh_to_m_s,
+        ),
     };
     let traction = TractionStudy {
         motors: c.selection("traction.motors", &file.traction.motors),
@@ -314,23 +343,49 @@ pub(super) fn study(
 }
 
 fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
-    let rated_power_w = kw_to_w(c.num("fan.rated_power_kw", &f.rated_power_kw, Range::Positive));
-    let rated_speed_rad_s =
-        rpm_to_rad_s(c.num("fan.rated_speed_rpm", &f.rated_speed_rpm, Range::Positive));
+    let rated_power_w = c.num_si(
+        "fan.rated_power_kw",
+        &f.rated_power_kw,
+        Range::Positive,
+        kw_to_w,
+    );
+    let rated_speed_rad_s = c.num_si(
+        "fan.rated_speed_rpm",
+        &f.rated_speed_rpm,
+        Range::Positive,
+        rpm_to_rad_s,
+    );
     let damped = c.num(
         "fan.damped_power_fraction",
         &f.damped_power_fraction,
         Range::PositiveFraction,
     );
-    // Eq. (5); the inputs were range-checked above, so this fails only if they were not.
-    let load = FanLoad::from_rated(rated_power_w, rated_speed_rad_s, damped).unwrap_or(FanLoad {
-        k_open: f64::NAN,
-        k_damped: f64::NAN,
-    });
-    let set_point_rad_s =
-        rpm_to_rad_s(c.num("fan.set_point_rpm", &f.set_point_rpm, Range::Positive));
+    // Eq. (5); with range-checked inputs this fails only if k = P/ω³ overflows or vanishes.
+    let load = FanLoad::from_rated(rated_power_w, rated_speed_rad_s, damped)
+        .and_then(|load| load.validate().map(|()| load))
+        .unwrap_or(FanLoad {
+            k_open: f64::NAN,
+            k_damped: f64::NAN,
+        });
+    if load.k_open.is_nan() && !(rated_power_w.is_nan() || rated_speed_rad_s.is_nan()) {
+        c.relation(
+            "fan.rated_power_kw",
+            &f.rated_power_kw,
+            format!(
+                "a rated power and speed whose ventilation factor P/ω³ is finite and > 0 \
+                 (here {:e})",
+                rated_power_w / rated_speed_rad_s.powi(3)
+            ),
+        );
+    }
+    let set_point_rad_s = c.num_si(
+        "fan.set_point_rpm",
+        &f.set_point_rpm,
+        Range::Positive,
+        rpm_to_rad_s,
+    );
     let required_speed_rad_s = match &f.required_speed_rpm {
-        Some(n) => rpm_to_rad_s(c.num("fan.required_speed_rpm", n, Range::Positive)),
+        Some(n) => c.num_si("fan.required_speed_rpm", n, Range::Positive, rpm_to_rad_s),
         None => set_point_rad_s,
     };
 
@@ -376,7 +431,8 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
         accel_torque_factor: c.num(
             "fan.duty.accel_torque_factor",
             &d.accel_torque_factor,
-            Range::Between(1.0, 100.0),
+            // > 1, as FanDuty::validate requires: at 1 the set-point is never reached (eq. 8).
+            Range::AboveUpTo(1.0, 100.0),
         ),
         accel_fraction,
     };
@@ -386,11 +442,12 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
             &r.cont_torque_nm,
             Range::Positive,
         ),
-        corner_speed_rad_s: rpm_to_rad_s(c.num(
+        corner_speed_rad_s: c.num_si(
             "fan.rating.corner_speed_rpm",
             &r.corner_speed_rpm,
             Range::Positive,
-        )),
+            rpm_to_rad_s,
+        ),
     });
     FanStudy {
         rated_power_w,
@@ -474,7 +531,7 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
             }
             let load = match (&f.power_kw, &f.pulses) {
                 (Some(p), None) => ConsumerLoad::Continuous {
-                    power_w: kw_to_w(c.num(&format!("{key}.power_kw"), p, Range::NonNegative)),
+                    power_w: c.num_si(&format!("{key}.power_kw"), p, Range::NonNegative, kw_to_w),
                 },
                 (None, Some(pulses)) => ConsumerLoad::Intermittent {
                     pulses: pulses
@@ -498,11 +555,12 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
                             Pulse {
                                 start_s,
                                 duration_s,
-                                power_w: kw_to_w(c.num(
+                                power_w: c.num_si(
                                     &format!("{pk}.power_kw"),
                                     &p.power_kw,
                                     Range::NonNegative,
-                                )),
+                                    kw_to_w,
+                                ),
                             }
                         })
                         .collect(),
@@ -540,11 +598,12 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
         );
     }
     HydraulicStudy {
-        pump_speed_rad_s: rpm_to_rad_s(c.num(
+        pump_speed_rad_s: c.num_si(
             "hydraulic.pump_speed_rpm",
             &h.pump_speed_rpm,
             Range::Positive,
-        )),
+            rpm_to_rad_s,
+        ),
         scenario,
         motors: c.selection("hydraulic.motors", &h.motors),
     }
@@ -602,10 +661,25 @@ fn sweep(c: &mut Checker<'_>, s: &raw::SweepFile, fan: &FanStudy) -> SweepSettin
             0.5,
         ),
         fan_set_points_rad_s: match &s.fan_set_points_rpm {
-            Some(l) => list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
-                .into_iter()
-                .map(rpm_to_rad_s)
-                .collect(),
+            Some(l) => {
+                let rad_s: Vec<f64> = list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
+                    .into_iter()
+                    .map(rpm_to_rad_s)
+                    .collect();
+                // A valid set-point must stay finite and non-zero in rad/s (`5e-324`, `1e308`).
+                for (&rpm, &w) in l.get_ref().iter().zip(&rad_s) {
+                    if Range::Positive.accepts(rpm) && !(w.is_finite() && w > 0.0) {
+                        c.push(
+                            l.span(),
+                            "sweep.fan_set_points_rpm",
+                            format!("{rpm}"),
+                            "every entry a finite number > 0 that stays finite and non-zero in rad/s"
+                                .into(),
+                        );
+                    }
+                }
+                rad_s
+            }
             None => vec![fan.set_point_rad_s],
         },
         fan_open_fractions: match &s.fan_open_fractions {
@@ -642,6 +716,16 @@ fn simulation(
         Range::Positive,
         0.25 / tau,
     );
+    // The default bandwidths 0.25/τ overflow for a subnormal τ.
+    if (fan_bw.is_infinite() || traction_bw.is_infinite())
+        && let Some(n) = &s.current_loop_time_constant_s
+    {
+        c.relation(
+            "simulation.current_loop_time_constant_s",
+            n,
+            "a time constant whose default speed-loop bandwidth 0.25/τ is finite".into(),
+        );
+    }
     for (key, bw, n) in [
         (
             "simulation.fan_speed_bandwidth_rad_s",
