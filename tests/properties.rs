@@ -14,13 +14,19 @@ use motorsizer::traction::{Gearbox, Vehicle, gradeability_pct};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm};
 
-/// Fixed seed and no failure files: the same cases on every run.
+/// Fixed seed and no failure files: the same cases on every run. `PROPTEST_CASES` overrides
+/// the count (for a longer run).
 fn config(cases: u32) -> Config {
+    let default = Config::default();
     Config {
-        cases,
+        cases: if std::env::var_os("PROPTEST_CASES").is_some() {
+            default.cases
+        } else {
+            cases
+        },
         failure_persistence: None,
         rng_algorithm: RngAlgorithm::ChaCha,
-        ..Config::default()
+        ..default
     }
 }
 
