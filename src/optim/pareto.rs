@@ -35,6 +35,12 @@ fn order<K: Ord>(x: &Point<K>, y: &Point<K>) -> Ordering {
 /// dropped.
 pub fn front<K: Ord>(mut points: Vec<Point<K>>) -> Vec<Point<K>> {
     points.retain(|p| p.a.is_finite() && p.b.is_finite());
+    // `total_cmp` orders −0.0 before 0.0; adding 0.0 turns −0.0 into 0.0 and changes nothing
+    // else, so equal objectives compare equal.
+    for p in &mut points {
+        p.a += 0.0;
+        p.b += 0.0;
+    }
     points.sort_by(order);
     let mut out: Vec<Point<K>> = Vec::new();
     for p in points {

@@ -62,6 +62,8 @@ enum Range {
     PositiveFraction,
     /// [lo, hi]
     Between(f64, f64),
+    /// (lo, hi]
+    AboveUpTo(f64, f64),
 }
 
 impl Range {
@@ -73,6 +75,7 @@ impl Range {
                 Range::Fraction => (0.0..=1.0).contains(&v),
                 Range::PositiveFraction => v > 0.0 && v <= 1.0,
                 Range::Between(lo, hi) => (lo..=hi).contains(&v),
+                Range::AboveUpTo(lo, hi) => v > lo && v <= hi,
             }
     }
 
@@ -83,6 +86,7 @@ impl Range {
             Range::Fraction => "a number in [0, 1]".into(),
             Range::PositiveFraction => "a number in (0, 1]".into(),
             Range::Between(lo, hi) => format!("a number in [{lo}, {hi}]"),
+            Range::AboveUpTo(lo, hi) => format!("a number in ({lo}, {hi}]"),
         }
     }
 }
@@ -121,6 +125,29 @@ impl<'a> Checker<'a> {
             self.push(n.span(), key, format!("{v}"), range.describe());
             f64::NAN
         }
+    }
+
+    /// As [`Checker::num`], then converted to SI by `to_si`; the conversion must neither
+    /// overflow (`1e308` kW) nor round a non-zero value to zero (`5e-324` min⁻¹).
+    fn num_si(&mut self, key: &str, n: &Num, range: Range, to_si: fn(f64) -> f64) -> f64 {
+        let v = self.num(key, n, range);
+        if v.is_nan() {
+            return v;
+        }
+        let si = to_si(v);
+        if !(si.is_finite() && (si > 0.0 || v <= 0.0)) {
+            self.push(
+                n.span(),
+                key,
+                format!("{v}"),
+                format!(
+                    "{} that stays finite and non-zero in SI units (here {si:e})",
+                    range.describe()
+                ),
+            );
+            return f64::NAN;
+        }
+        si
     }
 
     fn opt(&mut self, key: &str, n: &Option<Num>, range: Range, default: f64) -> f64 {
@@ -280,16 +307,18 @@ pub(super) fn study(
     let requirements = Requirements {
         cont_grade_rad: grade_pct_to_rad(grade_cont_pct),
         peak_grade_rad: grade_pct_to_rad(grade_peak_pct),
-        cleaning_speed_m_s: kmh_to_m_s(c.num(
+        cleaning_speed_m_s: c.num_si(
             "requirements.cleaning_speed_kmh",
             &r.cleaning_speed_kmh,
             Range::Positive,
-        )),
-        top_speed_m_s: kmh_to_m_s(c.num(
+            kmh_to_m_s,
+        ),
+        top_speed_m_s: c.num_si(
             "requirements.top_speed_kmh",
             &r.top_speed_kmh,
             Range::Positive,
-        )),
+            kmh_to_m_s,
+        ),
     };
     let traction = TractionStudy {
         motors: c.selection("traction.motors", &file.traction.motors),
@@ -328,6 +357,11 @@ pub(super) fn study(
         battery,
     })
 }
+
+/// Most gear ratios a sweep may have.
+const MAX_GEAR_RATIOS: usize = 100_000;
+/// Most grade changes a random road profile may have (mission_s / change_interval_s).
+const MAX_ROAD_CHANGES: f64 = 1.0e6;
 
 /// Defaults when the study has no `[shift]` / `[battery]` (documented in the README).
 const DEFAULT_SHIFT: Shift = Shift {
@@ -385,23 +419,49 @@ fn shift_and_battery(
 }
 
 fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
-    let rated_power_w = kw_to_w(c.num("fan.rated_power_kw", &f.rated_power_kw, Range::Positive));
-    let rated_speed_rad_s =
-        rpm_to_rad_s(c.num("fan.rated_speed_rpm", &f.rated_speed_rpm, Range::Positive));
+    let rated_power_w = c.num_si(
+        "fan.rated_power_kw",
+        &f.rated_power_kw,
+        Range::Positive,
+        kw_to_w,
+    );
+    let rated_speed_rad_s = c.num_si(
+        "fan.rated_speed_rpm",
+        &f.rated_speed_rpm,
+        Range::Positive,
+        rpm_to_rad_s,
+    );
     let damped = c.num(
         "fan.damped_power_fraction",
         &f.damped_power_fraction,
         Range::PositiveFraction,
     );
-    // Eq. (5); the inputs were range-checked above, so this fails only if they were not.
-    let load = FanLoad::from_rated(rated_power_w, rated_speed_rad_s, damped).unwrap_or(FanLoad {
-        k_open: f64::NAN,
-        k_damped: f64::NAN,
-    });
-    let set_point_rad_s =
-        rpm_to_rad_s(c.num("fan.set_point_rpm", &f.set_point_rpm, Range::Positive));
+    // Eq. (5); with range-checked inputs this fails only if k = P/ω³ overflows or vanishes.
+    let load = FanLoad::from_rated(rated_power_w, rated_speed_rad_s, damped)
+        .and_then(|load| load.validate().map(|()| load))
+        .unwrap_or(FanLoad {
+            k_open: f64::NAN,
+            k_damped: f64::NAN,
+        });
+    if load.k_open.is_nan() && !(rated_power_w.is_nan() || rated_speed_rad_s.is_nan()) {
+        c.relation(
+            "fan.rated_power_kw",
+            &f.rated_power_kw,
+            format!(
+                "a rated power and speed whose ventilation factor P/ω³ is finite and > 0 \
+                 (here {:e})",
+                rated_power_w / rated_speed_rad_s.powi(3)
+            ),
+        );
+    }
+    let set_point_rad_s = c.num_si(
+        "fan.set_point_rpm",
+        &f.set_point_rpm,
+        Range::Positive,
+        rpm_to_rad_s,
+    );
     let required_speed_rad_s = match &f.required_speed_rpm {
-        Some(n) => rpm_to_rad_s(c.num("fan.required_speed_rpm", n, Range::Positive)),
+        Some(n) => c.num_si("fan.required_speed_rpm", n, Range::Positive, rpm_to_rad_s),
         None => set_point_rad_s,
     };
 
@@ -447,7 +507,8 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
         accel_torque_factor: c.num(
             "fan.duty.accel_torque_factor",
             &d.accel_torque_factor,
-            Range::Between(1.0, 100.0),
+            // > 1, as FanDuty::validate requires: at 1 the set-point is never reached (eq. 8).
+            Range::AboveUpTo(1.0, 100.0),
         ),
         accel_fraction,
     };
@@ -457,11 +518,12 @@ fn fan(c: &mut Checker<'_>, f: &raw::FanFile) -> FanStudy {
             &r.cont_torque_nm,
             Range::Positive,
         ),
-        corner_speed_rad_s: rpm_to_rad_s(c.num(
+        corner_speed_rad_s: c.num_si(
             "fan.rating.corner_speed_rpm",
             &r.corner_speed_rpm,
             Range::Positive,
-        )),
+            rpm_to_rad_s,
+        ),
     });
     FanStudy {
         rated_power_w,
@@ -550,7 +612,7 @@ fn scenario(
             }
             let load = match (&f.power_kw, &f.pulses) {
                 (Some(p), None) => ConsumerLoad::Continuous {
-                    power_w: kw_to_w(c.num(&format!("{key}.power_kw"), p, Range::NonNegative)),
+                    power_w: c.num_si(&format!("{key}.power_kw"), p, Range::NonNegative, kw_to_w),
                 },
                 (None, Some(pulses)) => ConsumerLoad::Intermittent {
                     pulses: pulses
@@ -574,11 +636,12 @@ fn scenario(
                             Pulse {
                                 start_s,
                                 duration_s,
-                                power_w: kw_to_w(c.num(
+                                power_w: c.num_si(
                                     &format!("{pk}.power_kw"),
                                     &p.power_kw,
                                     Range::NonNegative,
-                                )),
+                                    kw_to_w,
+                                ),
                             }
                         })
                         .collect(),
@@ -651,11 +714,12 @@ fn hydraulic(c: &mut Checker<'_>, h: &raw::HydraulicFile) -> HydraulicStudy {
         }
     }
     HydraulicStudy {
-        pump_speed_rad_s: rpm_to_rad_s(c.num(
+        pump_speed_rad_s: c.num_si(
             "hydraulic.pump_speed_rpm",
             &h.pump_speed_rpm,
             Range::Positive,
-        )),
+            rpm_to_rad_s,
+        ),
         scenarios,
         motors: c.selection("hydraulic.motors", &h.motors),
     }
@@ -732,8 +796,23 @@ fn sweep(
             );
             Vec::new()
         }
-        (None, _) if step.is_finite() => {
-            crate::screen::ratio_grid(ratio_range.0, ratio_range.1, step)
+        (None, _) if step.is_finite() && ratio_range.0.is_finite() && ratio_range.1.is_finite() => {
+            let n = (ratio_range.1 - ratio_range.0) / step;
+            if n > MAX_GEAR_RATIOS as f64 {
+                if let Some(st) = &s.gear_ratio_step {
+                    c.relation(
+                        "sweep.gear_ratio_step",
+                        st,
+                        format!(
+                            "a step giving at most {MAX_GEAR_RATIOS} ratios between \
+                             gearbox.ratio_min and gearbox.ratio_max"
+                        ),
+                    );
+                }
+                Vec::new()
+            } else {
+                crate::screen::ratio_grid(ratio_range.0, ratio_range.1, step)
+            }
         }
         (None, _) => Vec::new(),
     };
@@ -749,10 +828,25 @@ fn sweep(
         },
         required_seed_fraction,
         fan_set_points_rad_s: match &s.fan_set_points_rpm {
-            Some(l) => list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
-                .into_iter()
-                .map(rpm_to_rad_s)
-                .collect(),
+            Some(l) => {
+                let rad_s: Vec<f64> = list(c, "sweep.fan_set_points_rpm", l, Range::Positive)
+                    .into_iter()
+                    .map(rpm_to_rad_s)
+                    .collect();
+                // A valid set-point must stay finite and non-zero in rad/s (`5e-324`, `1e308`).
+                for (&rpm, &w) in l.get_ref().iter().zip(&rad_s) {
+                    if Range::Positive.accepts(rpm) && !(w.is_finite() && w > 0.0) {
+                        c.push(
+                            l.span(),
+                            "sweep.fan_set_points_rpm",
+                            format!("{rpm}"),
+                            "every entry a finite number > 0 that stays finite and non-zero in rad/s"
+                                .into(),
+                        );
+                    }
+                }
+                rad_s
+            }
             None => vec![fan.set_point_rad_s],
         },
         fan_open_fractions: match &s.fan_open_fractions {
@@ -789,6 +883,16 @@ fn simulation(
         Range::Positive,
         0.25 / tau,
     );
+    // The default bandwidths 0.25/τ overflow for a subnormal τ.
+    if (fan_bw.is_infinite() || traction_bw.is_infinite())
+        && let Some(n) = &s.current_loop_time_constant_s
+    {
+        c.relation(
+            "simulation.current_loop_time_constant_s",
+            n,
+            "a time constant whose default speed-loop bandwidth 0.25/τ is finite".into(),
+        );
+    }
     for (key, bw, n) in [
         (
             "simulation.fan_speed_bandwidth_rad_s",
@@ -909,6 +1013,17 @@ fn simulation(
                 speed_kmh,
                 seed: sweep.seed,
             };
+            if mission_s / change_interval_s > MAX_ROAD_CHANGES
+                && let Some(n) = r
+                    .as_ref()
+                    .and_then(|r| r.change_interval_s.as_ref().or(r.mission_s.as_ref()))
+            {
+                c.relation(
+                    "simulation.road.change_interval_s",
+                    n,
+                    format!("at most {MAX_ROAD_CHANGES} grade changes per mission (mission_s / change_interval_s)"),
+                );
+            }
             // Cross-field checks (fractions summing to 1, lo <= hi) belong to the profile.
             if c.problems.is_empty()
                 && let Err(e) = settings.validate()
