@@ -19,7 +19,6 @@
 //! - [`thermal`]: lumped thermal network, periodic steady state, the thermal check;
 //! - [`sim`]: the time-domain simulation engine (integrators, controls, road profiles, loops);
 //! - [`reference`](mod@reference): the paper's sizing of each drive for a study;
-//! - [`screen`]: every catalog motor checked against each drive (verdicts as data);
 //! - [`sweep`]: the parallel design sweeps;
 //! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts;
@@ -47,9 +46,9 @@ pub mod paper;
 mod physics_error;
 pub mod plots;
 pub mod reference;
+pub mod refine;
 pub mod report;
 pub mod run;
-pub mod screen;
 pub mod sim;
 pub mod simulate;
 pub mod study;

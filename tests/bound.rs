@@ -15,7 +15,6 @@ use motorsizer::bound::{
 };
 use motorsizer::catalog::{Catalog, Role};
 use motorsizer::optim::gp::{GpSettings, GpStatus};
-use motorsizer::screen::{Drive, screen};
 use motorsizer::study::Study;
 use motorsizer::traction::usable_ratio_range;
 use motorsizer::units::kmh_to_m_s;
@@ -510,9 +509,18 @@ fn bound_is_below_the_lightest_feasible_catalog_motors() {
     let s = study();
     assert!((lightest_traction(&s, &cat) - 20.3).abs() < 1e-12);
     let b = lower_bound(&s, &cat).unwrap();
-    // Hydraulic: the screening's lightest feasible motor (same requirements).
-    let sc = screen(&s, &cat).unwrap();
-    let hyd = sc.lightest_feasible(Drive::Hydraulic).unwrap().mass_kg;
+    // Hydraulic: the lightest catalog motor meeting the same static requirements (eq. 12 RMS
+    // and peak power at the pump speed, which it must reach).
+    let sizing = motorsizer::hydraulic::size(s.hydraulic.reference_scenario()).unwrap();
+    let w = s.hydraulic.pump_speed_rad_s;
+    let hyd = cat
+        .by_role(Role::Hydraulic)
+        .filter(|m| {
+            m.continuous_envelope().power_at(w) >= sizing.p_rms_total_w
+                && m.peak_envelope().power_at(w) >= sizing.p_peak_total_w
+        })
+        .map(|m| m.mass_kg)
+        .fold(f64::INFINITY, f64::min);
     assert!(b.hydraulic.mass_kg().unwrap() <= hyd);
     // Fan at the study's set-point: the catalog motors whose envelopes give the RMS and run-up
     // torques there.

@@ -18,10 +18,22 @@ fn paper() -> (Study, Catalog) {
     (study, catalog)
 }
 
+/// The paper study's summary, computed once for all tests of this file.
 fn summary() -> Summary {
-    let (study, catalog) = paper();
-    let result = run::run(&study, &catalog).expect("paper study runs");
-    Summary::new(&study, &result)
+    static SUMMARY: std::sync::OnceLock<Summary> = std::sync::OnceLock::new();
+    SUMMARY
+        .get_or_init(|| {
+            let (study, catalog) = paper();
+            let result = run::run::<motorsizer::reference::SizingError>(
+                &study,
+                &catalog,
+                &mut |_| Ok(()),
+                &|_| {},
+            )
+            .expect("paper study runs");
+            Summary::new(&study, &result)
+        })
+        .clone()
 }
 
 /// Rounds to `n` significant figures.
@@ -42,34 +54,34 @@ fn the_study_is_the_library_fixture() {
 #[test]
 fn eq5_ventilation_factors_to_three_significant_figures() {
     let s = summary();
-    assert!((sig(s.fan.k1_nms2_per_rad2, 3) - 2.94e-4).abs() < 1e-12);
-    assert!((sig(s.fan.k2_nms2_per_rad2, 3) - 2.06e-4).abs() < 1e-12);
+    assert!((sig(s.fan.reference.k1_nms2_per_rad2, 3) - 2.94e-4).abs() < 1e-12);
+    assert!((sig(s.fan.reference.k2_nms2_per_rad2, 3) - 2.06e-4).abs() < 1e-12);
 }
 
 #[test]
 fn section_3_3_rms_torque_at_3300_rpm() {
     let s = summary();
-    assert!((s.fan.set_point_rpm - 3300.0).abs() < 1e-9);
+    assert!((s.fan.reference.set_point_rpm - 3300.0).abs() < 1e-9);
     assert!(
-        (s.fan.rms_torque_nm - 27.85).abs() <= 0.05,
+        (s.fan.reference.rms_torque_nm - 27.85).abs() <= 0.05,
         "{}",
-        s.fan.rms_torque_nm
+        s.fan.reference.rms_torque_nm
     );
 }
 
 #[test]
 fn eq10_highest_speed_for_a_30_nm_motor() {
     let s = summary();
-    let n = s.fan.n_max_rpm.expect("the paper study has a [fan.rating]");
+    let n = s.fan.reference.n_max_rpm.expect("the paper study has a [fan.rating]");
     assert!((n - 3424.0).abs() <= 2.0, "{n}");
     // The closed form of eq. (10) equals its numeric twin (Brent root of RMS(n) = M_rm).
     let (study, _) = paper();
     let f = &study.fan;
     let closed = fan::n_max_rad_s(&f.load, &f.duty, 30.0, f.rated_speed_rad_s).unwrap();
-    let numeric = fan::n_max_numeric_rad_s(&f.load, &f.duty, 30.0, s.fan.inertia_kgm2).unwrap();
+    let numeric = fan::n_max_numeric_rad_s(&f.load, &f.duty, 30.0, s.fan.reference.inertia_kgm2).unwrap();
     assert!((closed / numeric - 1.0).abs() < 1e-9);
     // Eq. (11) with the study's 3000 rpm corner: field weakening lowers the allowed speed.
-    let fw = s.fan.n_max_field_weakening_rpm.unwrap();
+    let fw = s.fan.reference.n_max_field_weakening_rpm.unwrap();
     assert!(fw < n && fw > 3000.0, "{fw}");
 }
 
@@ -77,9 +89,9 @@ fn eq10_highest_speed_for_a_30_nm_motor() {
 fn eq9_inertia_is_around_one_kgm2() {
     let s = summary();
     assert!(
-        (s.fan.inertia_kgm2 - 1.0).abs() <= 0.05,
+        (s.fan.reference.inertia_kgm2 - 1.0).abs() <= 0.05,
         "{}",
-        s.fan.inertia_kgm2
+        s.fan.reference.inertia_kgm2
     );
 }
 
@@ -88,9 +100,9 @@ fn eq8_run_up_is_two_percent_of_the_period() {
     let s = summary();
     // 9.37 s of the 460 s period with J = 1.0185 kg m²; 9.196 s with exactly 1 kg m².
     assert!(
-        (s.fan.accel_time_fraction - 0.02).abs() <= 0.001,
+        (s.fan.reference.accel_time_fraction - 0.02).abs() <= 0.001,
         "{}",
-        s.fan.accel_time_fraction
+        s.fan.reference.accel_time_fraction
     );
     let (study, _) = paper();
     let f = &study.fan;
@@ -104,7 +116,7 @@ fn eq8_run_up_is_two_percent_of_the_period() {
 
 #[test]
 fn eq12_hydraulic_powers() {
-    let h = summary().hydraulic;
+    let h = summary().hydraulic.reference;
     for (got, paper) in [
         (h.p_rms_intermittent_kw, 0.63),
         (h.p_peak_intermittent_kw, 4.59),
@@ -122,7 +134,8 @@ fn section_2_1_gradeability_of_the_250_500_nm_motor() {
     let s = summary();
     let t = s
         .traction
-        .expect("the paper study names its traction motor");
+        .expect("the paper study names its traction motor")
+        .reference;
     assert_eq!(t.motor_id, "emrax-268-mv-cc");
     assert!(
         t.gradeability_cont_pct > 14.0,

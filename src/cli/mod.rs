@@ -69,6 +69,7 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
         None => run_cmd::run(run_cmd::RunArgs {
             study: PathBuf::from(DEFAULT_STUDY),
             out: None,
+            jobs: None,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
         Some(Command::Simulate(args)) => simulate_cmd::run(args),

@@ -1,12 +1,14 @@
-//! `motorsizer run STUDY [--out DIR]`.
+//! `motorsizer run STUDY [--out DIR] [--jobs N]`.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
 use motorsizer::catalog::Catalog;
-use motorsizer::output::{self, summary::Summary};
+use motorsizer::output::{self, OutputError, designs_csv::DesignsWriter, summary::Summary};
 use motorsizer::paper::Relation;
-use motorsizer::screen::Drive;
+use motorsizer::reference::SizingError;
 use motorsizer::study::Study;
 
 use super::Failure;
@@ -19,6 +21,21 @@ pub struct RunArgs {
     /// Output folder (default: results/<study name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Worker threads (default: all cores). The results are the same for any number.
+    #[arg(long)]
+    pub jobs: Option<usize>,
+}
+
+/// What can stop a run after its inputs were read.
+enum RunFailure {
+    Sizing(SizingError),
+    Output(OutputError),
+}
+
+impl From<SizingError> for RunFailure {
+    fn from(e: SizingError) -> Self {
+        RunFailure::Sizing(e)
+    }
 }
 
 fn opt(v: Option<f64>, prec: usize) -> String {
@@ -26,23 +43,87 @@ fn opt(v: Option<f64>, prec: usize) -> String {
 }
 
 pub fn run(args: RunArgs) -> Result<(), Failure> {
+    if args.jobs == Some(0) {
+        return Err(Failure::bad_input("--jobs 0: expected at least 1 thread"));
+    }
     let study = Study::load(&args.study).map_err(Failure::bad_input)?;
     let catalog = Catalog::load(&study.catalog_path).map_err(Failure::bad_input)?;
     for w in catalog.warnings() {
         eprintln!("warning: {w}");
     }
-    // A study naming an unknown motor is bad input; a physics failure is not.
-    let result = motorsizer::run::run(&study, &catalog).map_err(|e| match e {
-        motorsizer::reference::SizingError::Physics { .. } => Failure::other(e),
-        _ => Failure::bad_input(format!("{}: {e}", args.study.display())),
-    })?;
     let dir = args
         .out
+        .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
-    let written = output::write_run(&dir, &study, &result).map_err(Failure::other)?;
-    print_summary(&Summary::new(&study, &result));
-    println!();
-    for p in written {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(Failure::other)?;
+    let started = Instant::now();
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} {bar:40} {pos}/{len} designs  {per_sec}  eta {eta}  {msg}",
+        )
+        .map_err(Failure::other)?,
+    );
+    // designs.csv is created lazily, on the first outcome: a study that fails before the sweep
+    // writes nothing.
+    let designs_path = dir.join("designs.csv");
+    let mut writer: Option<DesignsWriter> = None;
+    let result = pool.install(|| {
+        motorsizer::run::run(
+            &study,
+            &catalog,
+            &mut |o| {
+                if writer.is_none() {
+                    writer =
+                        Some(DesignsWriter::create(&designs_path).map_err(RunFailure::Output)?);
+                }
+                writer
+                    .as_mut()
+                    .expect("created above")
+                    .write(o)
+                    .map_err(RunFailure::Output)
+            },
+            &|p| {
+                bar.set_length(p.total as u64);
+                bar.set_position(p.done as u64);
+            },
+        )
+    });
+    bar.finish_and_clear();
+    let result = result.map_err(|e| match e {
+        RunFailure::Sizing(e @ SizingError::Physics { .. })
+        | RunFailure::Sizing(e @ SizingError::Simulation { .. }) => Failure::other(e),
+        RunFailure::Sizing(e) => Failure::bad_input(format!("{}: {e}", args.study.display())),
+        RunFailure::Output(e) => Failure::other(e),
+    })?;
+    match writer {
+        Some(w) => w.finish().map_err(Failure::other)?,
+        None => DesignsWriter::create(&designs_path)
+            .and_then(DesignsWriter::finish)
+            .map_err(Failure::other)?,
+    }
+    let (summary, written) = output::write_run(&dir, &study, &result).map_err(Failure::other)?;
+    let wall_s = started.elapsed().as_secs_f64();
+    let timing = serde_json::json!({
+        "wall_time_s": wall_s,
+        "designs": result.designs,
+        "designs_per_s": result.designs as f64 / wall_s.max(1e-9),
+        "threads": pool.current_num_threads(),
+    });
+    let timing_path = dir.join("timing.json");
+    output::write_json(&timing_path, &timing).map_err(Failure::other)?;
+    print_summary(&summary);
+    println!(
+        "\n{} designs in {:.1} s ({:.0} designs/s on {} threads)",
+        result.designs,
+        wall_s,
+        result.designs as f64 / wall_s.max(1e-9),
+        pool.current_num_threads()
+    );
+    for p in written.iter().chain([&timing_path]) {
         println!("wrote {}", p.display());
     }
     Ok(())
@@ -51,20 +132,35 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
 fn print_summary(s: &Summary) {
     println!("study {} with catalog {}", s.study, s.inputs.catalog);
     if let Some(t) = &s.traction {
+        let r = &t.reference;
         println!(
             "traction  {} at i = {}: gradeability {:.2} % continuous, {:.2} % peak at {} km/h; \
              top speed {:.1} km/h; usable ratios {} .. {}",
-            t.motor_id,
-            t.gear_ratio,
-            t.gradeability_cont_pct,
-            t.gradeability_peak_pct,
+            r.motor_id,
+            r.gear_ratio,
+            r.gradeability_cont_pct,
+            r.gradeability_peak_pct,
             s.inputs.cleaning_speed_kmh,
-            t.top_speed_kmh,
-            opt(t.usable_ratio_min, 3),
-            opt(t.usable_ratio_max, 3),
+            r.top_speed_kmh,
+            opt(r.usable_ratio_min, 3),
+            opt(r.usable_ratio_max, 3),
         );
+        if let Some(d) = &t.design {
+            println!(
+                "          simulated: RMS {:.1} N m, winding {:.1} C (margin {:.1} K), {:.2} kWh DC per shift, {}",
+                d.sim_rms_torque_nm,
+                d.thermal_peak_winding_c,
+                d.thermal_margin_k,
+                d.energy_dc_kwh,
+                if d.design_feasible {
+                    "feasible".to_string()
+                } else {
+                    format!("infeasible ({})", d.design_binding_check)
+                }
+            );
+        }
     }
-    let f = &s.fan;
+    let f = &s.fan.reference;
     println!(
         "fan       k1 = {:.4e}, k2 = {:.4e} N m s2/rad2; RMS {:.2} N m at {:.0} rpm; run-up {:.2} s; \
          J = {:.4} kg m2{}",
@@ -81,7 +177,7 @@ fn print_summary(s: &Summary) {
             _ => String::new(),
         },
     );
-    let h = &s.hydraulic;
+    let h = &s.hydraulic.reference;
     println!(
         "hydraulic P_RMS,C {:.2} kW, P_RMS,I {:.2} kW, P_MAX,I {:.2} kW, eq. (12) P_RMS {:.2} kW \
          (true RMS of the sum {:.2} kW), peak {:.2} kW at {:.0} rpm",
@@ -94,34 +190,53 @@ fn print_summary(s: &Summary) {
         h.pump_speed_rpm,
     );
     println!();
-    println!("screening ({})", s.screening.method);
-    for (drive, c) in [
-        (Drive::Traction, &s.screening.traction),
-        (Drive::Fan, &s.screening.fan),
-        (Drive::Hydraulic, &s.screening.hydraulic),
+    let sw = &s.sweep;
+    println!(
+        "sweep: {} designs (traction {} with {} road profiles each, fan {}, hydraulic {}); feasible: {} / {} / {}",
+        sw.designs,
+        sw.traction.designs,
+        sw.road_profiles,
+        sw.fan.designs,
+        sw.hydraulic.designs,
+        sw.traction.feasible,
+        sw.fan.feasible,
+        sw.hydraulic.feasible
+    );
+    println!(
+        "\n{:<11} {:>8} {:>9}  {:<24} {:>6}  {:<20} {:>6} {:>5}  {:<20}",
+        "best set", "mass_kg", "energy_kwh", "traction", "ratio", "fan", "rpm", "open", "hydraulic"
+    );
+    for (name, b) in [
+        ("min mass", &s.best_sets.min_mass),
+        ("min energy", &s.best_sets.min_energy),
     ] {
-        match &c.lightest_feasible {
+        match b {
             Some(b) => println!(
-                "  {:<9} {:>5} designs, {:>5} feasible; lightest: {} ({:.1} kg{}{}), binding {} ({:+.1} %)",
-                drive.as_str(),
-                c.designs,
-                c.feasible,
-                b.motor_id,
+                "{:<11} {:>8.1} {:>9.2}  {:<24} {:>6}  {:<20} {:>6} {:>5}  {:<20}",
+                name,
                 b.mass_kg,
-                b.gear_ratio.map_or(String::new(), |i| format!(", i = {i}")),
-                b.set_point_rpm.map_or(String::new(), |n| format!(
-                    ", {n:.0} rpm, open {}",
-                    b.open_fraction.unwrap_or(0.0)
-                )),
-                b.binding_check,
-                100.0 * b.binding_margin,
+                b.energy_kwh,
+                b.traction_motor_id,
+                opt(b.gear_ratio, 2),
+                b.fan_motor_id,
+                opt(b.set_point_rpm, 0),
+                opt(b.open_fraction, 2),
+                b.hydraulic_motor_id
             ),
-            None => println!(
-                "  {:<9} {:>5} designs, none feasible",
-                drive.as_str(),
-                c.designs
-            ),
+            None => println!("{name:<11} no feasible set"),
         }
+    }
+    println!("{} Pareto-optimal sets", s.best_sets.pareto_sets);
+    if let (Some(b), Some(c)) = (
+        s.lower_bound.total_motor_mass_kg,
+        s.lower_bound.catalog_set_motor_mass_kg,
+    ) {
+        println!(
+            "lower bound on the motors' mass {:.1} kg (scaling laws, convex program); the lightest set's motors {:.1} kg, {:+.1} %",
+            b,
+            c,
+            s.lower_bound.gap_pct.unwrap_or(f64::NAN)
+        );
     }
     if let Some(rows) = &s.paper_comparison {
         println!();

@@ -10,6 +10,7 @@ pub mod gp;
 pub mod pareto;
 pub mod qp;
 pub mod scalar;
+pub mod sets;
 
 /// Failures of the optimisation layer: bad brackets, non-convergence, or an error raised by the
 /// function being solved.

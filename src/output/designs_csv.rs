@@ -1,14 +1,25 @@
-//! `designs.csv`: one row per screened design, every check's required and available value and
-//! margin, `feasible` and `binding_check`. Units are in the column names.
+//! `designs.csv`: one row per drive design, in design order, streamed to disk while the sweep
+//! runs: the design, every figure, every check's required and available value and margin,
+//! `feasible` and `binding_check`. Units are in the column names. The file is written under a
+//! temporary name and renamed when complete, so a crash never leaves a half-written file.
 
-use crate::screen::{Screened, Screening};
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
 
-/// The checks of every drive, in column order, with their unit suffix.
-pub const CHECK_COLUMNS: [(&str, &str); 10] = [
+use super::OutputError;
+use crate::sweep::{DesignSpec, Outcome};
+use crate::units::rad_s_to_rpm;
+
+/// Every check of every drive, in column order, with its unit suffix.
+pub const CHECK_COLUMNS: [(&str, &str); 13] = [
     ("grade_cont", "pct"),
     ("grade_peak", "pct"),
     ("top_speed", "kmh"),
-    ("fan_rms_torque", "nm"),
+    ("sim_rms_torque", "nm"),
+    ("speed_tracking", "pct"),
+    ("thermal", "k"),
+    ("fan_allowed_speed", "rpm"),
     ("fan_accel_torque", "nm"),
     ("fan_max_speed", "rpm"),
     ("fan_required_speed", "rpm"),
@@ -20,12 +31,25 @@ pub const CHECK_COLUMNS: [(&str, &str); 10] = [
 /// The header row.
 pub fn header() -> Vec<String> {
     let mut h: Vec<String> = [
+        "design_id",
         "drive",
         "motor_id",
-        "mass_kg",
+        "motor_mass_kg",
         "gear_ratio",
         "set_point_rpm",
         "open_fraction",
+        "period_s",
+        "seeds_passed",
+        "seeds_total",
+        "rms_torque_nm",
+        "peak_torque_nm",
+        "thermal_peak_winding_c",
+        "thermal_margin_k",
+        "energy_shaft_kwh",
+        "energy_dc_kwh",
+        "energy_zero_emission_kwh",
+        "battery_mass_kg",
+        "set_mass_kg",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -35,8 +59,7 @@ pub fn header() -> Vec<String> {
         h.push(format!("{name}_available_{unit}"));
         h.push(format!("{name}_margin"));
     }
-    h.push("feasible".into());
-    h.push("binding_check".into());
+    h.extend(["feasible", "binding_check", "message"].map(String::from));
     h
 }
 
@@ -44,20 +67,61 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| x.to_string())
 }
 
+/// The design's parameters as (gear ratio, set-point rpm, open fraction, period s).
+pub fn parameters(spec: &DesignSpec) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
+    match *spec {
+        DesignSpec::Traction { ratio, .. } => (Some(ratio), None, None, None),
+        DesignSpec::Fan {
+            set_point_rad_s,
+            open_fraction,
+            period_s,
+            ..
+        } => (
+            None,
+            Some(rad_s_to_rpm(set_point_rad_s)),
+            Some(open_fraction),
+            Some(period_s),
+        ),
+        DesignSpec::Hydraulic { .. } => (None, None, None, None),
+    }
+}
+
 /// One row, aligned with [`header`].
-pub fn row(d: &Screened) -> Vec<String> {
+pub fn row(o: &Outcome) -> Vec<String> {
+    let (ratio, sp, open, period) = parameters(&o.spec);
+    let m = &o.metrics;
     let mut r = vec![
-        d.drive.as_str().to_string(),
-        d.motor_id.clone(),
-        d.mass_kg.to_string(),
-        opt(d.gear_ratio),
-        opt(d.set_point_rpm),
-        opt(d.open_fraction),
+        o.id.to_string(),
+        o.spec.drive().as_str().to_string(),
+        o.motor_id.clone(),
+        o.motor_mass_kg.to_string(),
+        opt(ratio),
+        opt(sp),
+        opt(open),
+        opt(period),
+        o.seeds.map_or(String::new(), |s| s.0.to_string()),
+        o.seeds.map_or(String::new(), |s| s.1.to_string()),
     ];
-    for (name, unit) in CHECK_COLUMNS {
-        match d.checks.iter().find(|c| c.name == name) {
+    for v in [
+        m.rms_torque_nm,
+        m.peak_torque_nm,
+        m.thermal_peak_winding_c,
+        m.thermal_margin_k,
+        m.energy_shaft_kwh,
+        m.energy_dc_kwh,
+        m.energy_zero_emission_kwh,
+        m.battery_mass_kg,
+        m.set_mass_kg,
+    ] {
+        r.push(if o.numerical.is_some() {
+            String::new()
+        } else {
+            v.to_string()
+        });
+    }
+    for (name, _) in CHECK_COLUMNS {
+        match o.checks.iter().find(|c| c.name == name) {
             Some(c) => {
-                debug_assert_eq!(c.unit, unit, "unit of check {name}");
                 r.push(c.required.to_string());
                 r.push(c.available.to_string());
                 r.push(c.margin().to_string());
@@ -65,17 +129,75 @@ pub fn row(d: &Screened) -> Vec<String> {
             None => r.extend([String::new(), String::new(), String::new()]),
         }
     }
-    r.push(d.feasible().to_string());
-    r.push(d.binding().map_or(String::new(), |c| c.name.to_string()));
+    r.push(o.feasible().to_string());
+    r.push(o.binding_check().to_string());
+    r.push(o.numerical.clone().unwrap_or_default());
     r
 }
 
-/// The whole file as bytes.
-pub fn to_bytes(s: &Screening) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header())?;
-    for d in &s.designs {
-        w.write_record(row(d))?;
+/// A `designs.csv` being written.
+pub struct DesignsWriter {
+    csv: csv::Writer<BufWriter<File>>,
+    tmp: PathBuf,
+    path: PathBuf,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+    move |source| OutputError::Io {
+        path: path.display().to_string(),
+        source,
     }
-    w.into_inner().map_err(|e| e.into_error().into())
+}
+
+fn csv_err(path: &Path, e: csv::Error) -> OutputError {
+    OutputError::Serialize {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+impl DesignsWriter {
+    /// Starts `path` (written under a temporary name until [`finish`](Self::finish)).
+    pub fn create(path: &Path) -> Result<DesignsWriter, OutputError> {
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        let tmp = dir.join(format!(
+            ".{}.{}.tmp",
+            path.file_name()
+                .map_or("designs.csv".into(), |n| n.to_string_lossy()),
+            std::process::id()
+        ));
+        let file = File::create(&tmp).map_err(io(&tmp))?;
+        let mut csv = csv::Writer::from_writer(BufWriter::new(file));
+        csv.write_record(header()).map_err(|e| csv_err(&tmp, e))?;
+        Ok(DesignsWriter {
+            csv,
+            tmp,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends one outcome.
+    pub fn write(&mut self, o: &Outcome) -> Result<(), OutputError> {
+        self.csv
+            .write_record(row(o))
+            .map_err(|e| csv_err(&self.tmp, e))
+    }
+
+    /// Flushes, syncs and renames the file into place.
+    pub fn finish(self) -> Result<(), OutputError> {
+        let DesignsWriter { csv, tmp, path } = self;
+        let buf = csv
+            .into_inner()
+            .map_err(|e| csv_err(&tmp, e.into_error().into()))?;
+        let file = buf.into_inner().map_err(|e| OutputError::Io {
+            path: tmp.display().to_string(),
+            source: e.into_error(),
+        })?;
+        file.sync_all().map_err(io(&tmp))?;
+        std::fs::rename(&tmp, &path).map_err(io(&path))
+    }
 }

@@ -76,22 +76,111 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), Out
     atomic_write(path, text.as_bytes())
 }
 
-/// Writes the files of a run into `dir`: `summary.json` and `designs.csv`, each atomically.
-/// Returns the paths written.
+/// The columns of `pareto.csv` and `best.csv` after the leading one.
+const SET_COLUMNS: [&str; 15] = [
+    "mass_kg",
+    "energy_kwh",
+    "motor_mass_kg",
+    "battery_mass_kg",
+    "traction_design_id",
+    "traction_motor_id",
+    "gear_ratio",
+    "fan_design_id",
+    "fan_motor_id",
+    "set_point_rpm",
+    "open_fraction",
+    "period_s",
+    "hydraulic_design_id",
+    "hydraulic_motor_id",
+    "hydraulic_pump_speed_rpm",
+];
+
+fn set_row(s: &summary::SetSummary, pump_rpm: f64) -> Vec<String> {
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    vec![
+        s.mass_kg.to_string(),
+        s.energy_kwh.to_string(),
+        s.motor_mass_kg.to_string(),
+        s.battery_mass_kg.to_string(),
+        s.traction_design_id.to_string(),
+        s.traction_motor_id.clone(),
+        opt(s.gear_ratio),
+        s.fan_design_id.to_string(),
+        s.fan_motor_id.clone(),
+        opt(s.set_point_rpm),
+        opt(s.open_fraction),
+        opt(s.period_s),
+        s.hydraulic_design_id.to_string(),
+        s.hydraulic_motor_id.clone(),
+        pump_rpm.to_string(),
+    ]
+}
+
+fn csv_bytes(
+    path: &Path,
+    first: &str,
+    rows: &[(String, Vec<String>)],
+) -> Result<Vec<u8>, OutputError> {
+    let err = |e: csv::Error| OutputError::Serialize {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec![first.to_string()];
+    header.extend(SET_COLUMNS.iter().map(|c| c.to_string()));
+    w.write_record(&header).map_err(err)?;
+    for (lead, r) in rows {
+        let mut rec = vec![lead.clone()];
+        rec.extend(r.iter().cloned());
+        w.write_record(&rec).map_err(err)?;
+    }
+    w.into_inner().map_err(|e| err(e.into_error().into()))
+}
+
+/// Writes the files of a run that come after the sweep into `dir` (`designs.csv` was
+/// streamed during it): `pareto.csv` (every Pareto-optimal set, by mass), `best.csv` (the
+/// minimum-mass and minimum-energy sets) and `summary.json`, each atomically. Returns the
+/// summary and the paths written.
 pub fn write_run(
     dir: &Path,
     study: &crate::study::Study,
     result: &crate::run::RunResult,
-) -> Result<Vec<PathBuf>, OutputError> {
+) -> Result<(summary::Summary, Vec<PathBuf>), OutputError> {
+    let pump_rpm = crate::units::rad_s_to_rpm(study.hydraulic.pump_speed_rad_s);
+    let pareto_path = dir.join("pareto.csv");
+    let rows: Vec<(String, Vec<String>)> = result
+        .sets
+        .front
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| {
+            summary::SetSummary::of(result, p).map(|s| ((k + 1).to_string(), set_row(&s, pump_rpm)))
+        })
+        .collect();
+    atomic_write(&pareto_path, &csv_bytes(&pareto_path, "rank", &rows)?)?;
+    let sum = summary::Summary::new(study, result);
+    let best_path = dir.join("best.csv");
+    let mut best = Vec::new();
+    for (name, s) in [
+        ("min_mass", &sum.best_sets.min_mass),
+        ("min_energy", &sum.best_sets.min_energy),
+    ] {
+        if let Some(s) = s {
+            best.push((name.to_string(), set_row(s, pump_rpm)));
+        }
+    }
+    atomic_write(&best_path, &csv_bytes(&best_path, "objective", &best)?)?;
     let summary_path = dir.join("summary.json");
-    write_json(&summary_path, &summary::Summary::new(study, result))?;
-    let designs_path = dir.join("designs.csv");
-    let bytes = designs_csv::to_bytes(&result.screening).map_err(|e| OutputError::Serialize {
-        path: designs_path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    atomic_write(&designs_path, &bytes)?;
-    Ok(vec![summary_path, designs_path])
+    write_json(&summary_path, &sum)?;
+    Ok((
+        sum,
+        vec![
+            dir.join("designs.csv"),
+            pareto_path,
+            best_path,
+            summary_path,
+        ],
+    ))
 }
 
 #[cfg(test)]

@@ -811,7 +811,7 @@ fn sweep(
                 }
                 Vec::new()
             } else {
-                crate::screen::ratio_grid(ratio_range.0, ratio_range.1, step)
+                ratio_grid(ratio_range.0, ratio_range.1, step)
             }
         }
         (None, _) => Vec::new(),
@@ -1057,5 +1057,29 @@ fn simulation(
         step_s,
         fan_periods,
         road,
+    }
+}
+
+/// The gear ratios of the traction sweep: `lo, lo + step, …` up to `hi` (inclusive within a
+/// rounding tolerance), computed as `lo + k·step` so no error accumulates.
+pub(crate) fn ratio_grid(lo: f64, hi: f64, step: f64) -> Vec<f64> {
+    if hi <= lo || step <= 0.0 {
+        return vec![lo];
+    }
+    let n = ((hi - lo) / step + 1e-9).floor() as usize;
+    (0..=n).map(|k| lo + k as f64 * step).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ratio_grid;
+
+    #[test]
+    fn ratio_grid_includes_both_ends_without_drift() {
+        let g = ratio_grid(6.0, 16.0, 0.1);
+        assert_eq!(g.len(), 101);
+        assert!((g[100] - 16.0).abs() < 1e-12);
+        assert!((g[37] - 9.7).abs() < 1e-12);
+        assert_eq!(ratio_grid(10.0, 10.0, 0.5), vec![10.0]);
     }
 }

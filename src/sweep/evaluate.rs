@@ -203,9 +203,16 @@ impl<'a> Context<'a> {
         })
     }
 
-    /// Evaluates design `id`.
+    /// Evaluates design `id` of the space.
     pub fn evaluate(&self, id: usize) -> Outcome {
         let spec = self.space.get(id).expect("design id within the space");
+        self.evaluate_spec(id, spec)
+    }
+
+    /// Evaluates `spec` (a design of the space, or any other one, e.g. a refined gear ratio),
+    /// reporting it under `id`. The motor must be a candidate of the study's space (its
+    /// thermal model is built with the context).
+    pub fn evaluate_spec(&self, id: usize, spec: DesignSpec) -> Outcome {
         let m = &self.catalog.motors()[spec.motor()];
         let mut out = Outcome {
             id,
@@ -224,8 +231,24 @@ impl<'a> Context<'a> {
                 out.numerical = Some(format!("thermal model of {}: {e}", m.id));
                 return out;
             }
-            None => unreachable!("thermal models are built for every candidate motor"),
+            None => match ThermalModel::from_motor(m, &ThermalSettings::default()) {
+                Ok(t) => return self.evaluate_with(spec, m, &t, out),
+                Err(e) => {
+                    out.numerical = Some(format!("thermal model of {}: {e}", m.id));
+                    return out;
+                }
+            },
         };
+        self.evaluate_with(spec, m, thermal, out)
+    }
+
+    fn evaluate_with(
+        &self,
+        spec: DesignSpec,
+        m: &Motor,
+        thermal: &ThermalModel,
+        mut out: Outcome,
+    ) -> Outcome {
         let r = match spec {
             DesignSpec::Traction { ratio, .. } => self.traction(m, thermal, ratio, &mut out),
             DesignSpec::Fan {

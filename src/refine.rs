@@ -1,0 +1,99 @@
+//! Continuous refinement of the traction gear ratio.
+//!
+//! For each traction motor with a feasible grid design, the ratio that minimises the DC energy
+//! per shift is searched by Brent's method (argmin, through `optim::scalar::minimize`) inside
+//! the interval where the motor meets the static requirements, known in closed form
+//! ([`traction::usable_ratio_range`](crate::traction::usable_ratio_range), intersected with the
+//! gearbox range). Every trial is a full evaluation (all road profiles, thermal check); an
+//! infeasible trial is penalised. The refined design is kept only if it is feasible and uses
+//! no more energy than the best grid design of the motor, so it is never worse.
+
+use rayon::prelude::*;
+
+use crate::optim::scalar::minimize;
+use crate::sweep::{Context, DesignSpec, Outcome};
+use crate::traction::usable_ratio_range;
+
+/// Absolute tolerance on the refined gear ratio.
+pub const RATIO_TOLERANCE: f64 = 1e-3;
+
+/// The refinement of one traction motor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// Catalog id.
+    pub motor_id: String,
+    /// The best feasible grid design of the motor (least energy).
+    pub grid: Outcome,
+    /// The result: the refined design if it is feasible and no worse, else the grid design.
+    pub best: Outcome,
+    /// The closed-form feasible ratio interval searched.
+    pub interval: (f64, f64),
+    /// Whether the refinement improved on the grid.
+    pub improved: bool,
+}
+
+/// Refines every motor of `grid_best` (one feasible traction outcome per motor), in parallel;
+/// the result is in the input order.
+pub fn refine_traction(ctx: &Context<'_>, grid_best: &[Outcome]) -> Vec<Refined> {
+    grid_best.par_iter().map(|g| refine_one(ctx, g)).collect()
+}
+
+fn refine_one(ctx: &Context<'_>, grid: &Outcome) -> Refined {
+    let study = ctx.study;
+    let motor = grid.spec.motor();
+    let m = &ctx.catalog.motors()[motor];
+    let keep = |interval| Refined {
+        motor_id: m.id.clone(),
+        grid: grid.clone(),
+        best: grid.clone(),
+        interval,
+        improved: false,
+    };
+    let range = usable_ratio_range(
+        &study.vehicle,
+        study.gearbox.efficiency,
+        &m.continuous_envelope(),
+        &m.peak_envelope(),
+        &study.requirements,
+        Some(study.traction.ratio_range),
+    );
+    let (lo, hi) = match range {
+        Ok(r) if !r.is_empty() && r.hi > r.lo => (r.lo, r.hi),
+        Ok(r) => return keep((r.lo, r.hi)),
+        Err(_) => return keep((f64::NAN, f64::NAN)),
+    };
+    let eval = |ratio: f64| ctx.evaluate_spec(grid.id, DesignSpec::Traction { motor, ratio });
+    // Infeasible trials cost more than any feasible one nearby, continuously in the ratio's
+    // distance from the grid optimum, so Brent moves back towards feasibility.
+    let penalty = grid.metrics.energy_dc_kwh.abs() * 10.0 + 1.0;
+    let objective = |ratio: f64| {
+        let o = eval(ratio);
+        if o.feasible() {
+            o.metrics.energy_dc_kwh
+        } else {
+            penalty + (ratio - grid_ratio(grid)).abs()
+        }
+    };
+    let Ok(ratio) = minimize(&objective, lo, hi, RATIO_TOLERANCE) else {
+        return keep((lo, hi));
+    };
+    let candidate = eval(ratio);
+    if candidate.feasible() && candidate.metrics.energy_dc_kwh <= grid.metrics.energy_dc_kwh {
+        Refined {
+            motor_id: m.id.clone(),
+            grid: grid.clone(),
+            best: candidate,
+            interval: (lo, hi),
+            improved: true,
+        }
+    } else {
+        keep((lo, hi))
+    }
+}
+
+fn grid_ratio(o: &Outcome) -> f64 {
+    match o.spec {
+        DesignSpec::Traction { ratio, .. } => ratio,
+        _ => f64::NAN,
+    }
+}
