@@ -1,0 +1,183 @@
+//! The sweep end to end on a small study: determinism across thread counts, the set front
+//! against brute force over every feasible set, the refinement never worse than the grid.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use motorsizer::catalog::Catalog;
+use motorsizer::optim::pareto::{Point, front};
+use motorsizer::study::Study;
+use motorsizer::sweep::{Context, DesignSpec};
+
+const SMALL: &str = "tests/data/studies/small.toml";
+
+fn run(out: &Path, jobs: &str) {
+    let o = Command::new(env!("CARGO_BIN_EXE_motorsizer"))
+        .args(["run", SMALL, "--jobs", jobs, "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("motorsizer-sweep-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The small study run once with one thread and once with two (shared by the tests).
+fn outputs() -> &'static (PathBuf, PathBuf) {
+    static DIRS: std::sync::OnceLock<(PathBuf, PathBuf)> = std::sync::OnceLock::new();
+    DIRS.get_or_init(|| {
+        let (a, b) = (scratch("jobs1"), scratch("jobs2"));
+        run(&a, "1");
+        run(&b, "2");
+        (a, b)
+    })
+}
+
+#[test]
+fn outputs_are_byte_identical_for_one_and_two_threads() {
+    let (a, b) = outputs();
+    for f in ["designs.csv", "pareto.csv", "best.csv", "summary.json"] {
+        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        assert!(!x.is_empty(), "{f} is empty");
+        assert!(x == y, "{f} differs between --jobs 1 and --jobs 2");
+    }
+    // and no temporary file is left behind
+    for e in std::fs::read_dir(a).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!n.ends_with(".tmp"), "{n}");
+    }
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let h = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    (h, rows)
+}
+
+#[test]
+fn the_set_front_equals_brute_force_over_every_feasible_set() {
+    let (a, _) = outputs();
+    let (h, rows) = read_csv(&a.join("designs.csv"));
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"));
+    let (id, drive, feas, mass, energy) = (
+        col("design_id"),
+        col("drive"),
+        col("feasible"),
+        col("set_mass_kg"),
+        col("energy_dc_kwh"),
+    );
+    let mut by_drive: BTreeMap<String, Vec<(usize, f64, f64)>> = BTreeMap::new();
+    for r in &rows {
+        if r[feas] == "true" {
+            by_drive.entry(r[drive].clone()).or_default().push((
+                r[id].parse().unwrap(),
+                r[mass].parse().unwrap(),
+                r[energy].parse().unwrap(),
+            ));
+        }
+    }
+    let (t, f, hy) = (&by_drive["traction"], &by_drive["fan"], &by_drive["hydraulic"]);
+    let mut all = Vec::new();
+    for x in t {
+        for y in f {
+            for z in hy {
+                all.push(Point {
+                    a: x.1 + y.1 + z.1,
+                    b: x.2 + y.2 + z.2,
+                    key: (x.0, y.0, z.0),
+                });
+            }
+        }
+    }
+    assert!(all.len() > 1, "the small study must have several feasible sets");
+    let brute = front(all);
+    let (ph, prow) = read_csv(&a.join("pareto.csv"));
+    let pc = |n: &str| ph.iter().position(|c| c == n).unwrap();
+    assert_eq!(prow.len(), brute.len());
+    for (r, p) in prow.iter().zip(&brute) {
+        let key: (usize, usize, usize) = (
+            r[pc("traction_design_id")].parse().unwrap(),
+            r[pc("fan_design_id")].parse().unwrap(),
+            r[pc("hydraulic_design_id")].parse().unwrap(),
+        );
+        assert_eq!(key, p.key);
+        // bit for bit: the shortest round-trip representation of the same f64
+        assert_eq!(r[pc("mass_kg")], p.a.to_string());
+        assert_eq!(r[pc("energy_kwh")], p.b.to_string());
+    }
+    let (_, best) = read_csv(&a.join("best.csv"));
+    assert_eq!(best[0][0], "min_mass");
+    assert_eq!(best[1][0], "min_energy");
+}
+
+#[test]
+fn refinement_is_feasible_and_never_worse_than_the_grid() {
+    let (a, _) = outputs();
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    let refined = json["refined"].as_array().unwrap();
+    assert!(!refined.is_empty());
+    let study = Study::load(Path::new(SMALL)).unwrap();
+    let catalog = Catalog::load(&study.catalog_path).unwrap();
+    let ctx = Context::new(&study, &catalog).unwrap();
+    for r in refined {
+        let (grid, best) = (
+            r["grid_energy_dc_kwh"].as_f64().unwrap(),
+            r["refined_energy_dc_kwh"].as_f64().unwrap(),
+        );
+        assert!(best <= grid, "{r}");
+        let ratio = r["refined_ratio"].as_f64().unwrap();
+        assert!(r["ratio_min"].as_f64().unwrap() - 1e-9 <= ratio);
+        assert!(ratio <= r["ratio_max"].as_f64().unwrap() + 1e-9);
+        // Re-evaluated independently, the refined design is feasible.
+        let id = r["motor_id"].as_str().unwrap();
+        let motor = catalog.motors().iter().position(|m| m.id == id).unwrap();
+        let o = ctx.evaluate_spec(0, DesignSpec::Traction { motor, ratio });
+        assert!(o.feasible(), "{id} at {ratio}: {:?}", o.checks);
+        assert!((o.metrics.energy_dc_kwh - best).abs() <= 1e-9 * best.abs());
+    }
+}
+
+#[test]
+fn designs_csv_names_units_and_binding_checks() {
+    let (a, _) = outputs();
+    let (h, rows) = read_csv(&a.join("designs.csv"));
+    for c in [
+        "motor_mass_kg",
+        "gear_ratio",
+        "set_point_rpm",
+        "thermal_peak_winding_c",
+        "thermal_margin_k",
+        "energy_dc_kwh",
+        "grade_cont_required_pct",
+        "thermal_available_k",
+        "feasible",
+        "binding_check",
+    ] {
+        assert!(h.iter().any(|x| x == c), "{c}");
+    }
+    let b = h.iter().position(|c| c == "binding_check").unwrap();
+    let f = h.iter().position(|c| c == "feasible").unwrap();
+    // Every infeasible design names the check that fails.
+    for r in rows.iter().filter(|r| r[f] == "false") {
+        assert!(!r[b].is_empty(), "{r:?}");
+    }
+    // Ids run 0..n in order.
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], k.to_string());
+    }
+}
