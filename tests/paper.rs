@@ -72,13 +72,18 @@ fn section_3_3_rms_torque_at_3300_rpm() {
 #[test]
 fn eq10_highest_speed_for_a_30_nm_motor() {
     let s = summary();
-    let n = s.fan.reference.n_max_rpm.expect("the paper study has a [fan.rating]");
+    let n = s
+        .fan
+        .reference
+        .n_max_rpm
+        .expect("the paper study has a [fan.rating]");
     assert!((n - 3424.0).abs() <= 2.0, "{n}");
     // The closed form of eq. (10) equals its numeric twin (Brent root of RMS(n) = M_rm).
     let (study, _) = paper();
     let f = &study.fan;
     let closed = fan::n_max_rad_s(&f.load, &f.duty, 30.0, f.rated_speed_rad_s).unwrap();
-    let numeric = fan::n_max_numeric_rad_s(&f.load, &f.duty, 30.0, s.fan.reference.inertia_kgm2).unwrap();
+    let numeric =
+        fan::n_max_numeric_rad_s(&f.load, &f.duty, 30.0, s.fan.reference.inertia_kgm2).unwrap();
     assert!((closed / numeric - 1.0).abs() < 1e-9);
     // Eq. (11) with the study's 3000 rpm corner: field weakening lowers the allowed speed.
     let fw = s.fan.reference.n_max_field_weakening_rpm.unwrap();

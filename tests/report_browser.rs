@@ -211,3 +211,46 @@ fn report_renders_in_headless_chromium() {
         100.0 * share
     );
 }
+
+/// `motorsizer run` on the paper study leaves `report.html` and one SVG per figure under
+/// `plots/`; every SVG parses as XML, and the browser draws every figure of the page.
+#[test]
+fn a_run_leaves_a_report_whose_figures_render() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-run");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_motorsizer"))
+        .args(["run", "studies/paper-2018.toml", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("report.html"));
+    let mut svgs = 0;
+    let mut ids = Vec::new();
+    for e in std::fs::read_dir(dir.join("plots")).unwrap() {
+        let p = e.unwrap().path();
+        let text = std::fs::read_to_string(&p).unwrap();
+        roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        ids.push(p.file_stem().unwrap().to_string_lossy().into_owned());
+        svgs += 1;
+    }
+    // Figs. 1–9, the Pareto front, and per motor of the lightest set its envelope and winding.
+    for id in [
+        "fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "pareto",
+    ] {
+        assert!(
+            ids.iter().any(|i| i == id),
+            "{id} missing from plots/: {ids:?}"
+        );
+    }
+    let page = dir.join("report.html").canonicalize().unwrap();
+    let dom = run_chromium(
+        &dir,
+        &["--dump-dom".into()],
+        &format!("file://{}", page.display()),
+    );
+    let sizes = svg_sizes(&dom);
+    assert_eq!(sizes.len(), svgs, "every plot is on the page");
+    assert!(sizes.iter().all(|(w, h)| *w > 0.0 && *h > 0.0));
+    assert!(dom.contains("The paper's values beside ours"));
+}

@@ -47,7 +47,10 @@ fn outputs() -> &'static (PathBuf, PathBuf) {
 fn outputs_are_byte_identical_for_one_and_two_threads() {
     let (a, b) = outputs();
     for f in ["designs.csv", "pareto.csv", "best.csv", "summary.json"] {
-        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
         assert!(!x.is_empty(), "{f} is empty");
         assert!(x == y, "{f} differs between --jobs 1 and --jobs 2");
     }
@@ -72,7 +75,11 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 fn the_set_front_equals_brute_force_over_every_feasible_set() {
     let (a, _) = outputs();
     let (h, rows) = read_csv(&a.join("designs.csv"));
-    let col = |n: &str| h.iter().position(|c| c == n).unwrap_or_else(|| panic!("{n}"));
+    let col = |n: &str| {
+        h.iter()
+            .position(|c| c == n)
+            .unwrap_or_else(|| panic!("{n}"))
+    };
     let (id, drive, feas, mass, energy) = (
         col("design_id"),
         col("drive"),
@@ -90,7 +97,11 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
             ));
         }
     }
-    let (t, f, hy) = (&by_drive["traction"], &by_drive["fan"], &by_drive["hydraulic"]);
+    let (t, f, hy) = (
+        &by_drive["traction"],
+        &by_drive["fan"],
+        &by_drive["hydraulic"],
+    );
     let mut all = Vec::new();
     for x in t {
         for y in f {
@@ -103,7 +114,10 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
             }
         }
     }
-    assert!(all.len() > 1, "the small study must have several feasible sets");
+    assert!(
+        all.len() > 1,
+        "the small study must have several feasible sets"
+    );
     let brute = front(all);
     let (ph, prow) = read_csv(&a.join("pareto.csv"));
     let pc = |n: &str| ph.iter().position(|c| c == n).unwrap();

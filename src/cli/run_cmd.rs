@@ -105,7 +105,10 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             .and_then(DesignsWriter::finish)
             .map_err(Failure::other)?,
     }
-    let (summary, written) = output::write_run(&dir, &study, &result).map_err(Failure::other)?;
+    let (summary, mut written) =
+        output::write_run(&dir, &study, &result).map_err(Failure::other)?;
+    let pictures = output::pictures::write(&dir, &study, &catalog, &result, &summary)
+        .map_err(Failure::other)?;
     let wall_s = started.elapsed().as_secs_f64();
     let timing = serde_json::json!({
         "wall_time_s": wall_s,
@@ -123,9 +126,16 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         result.designs as f64 / wall_s.max(1e-9),
         pool.current_num_threads()
     );
-    for p in written.iter().chain([&timing_path]) {
+    written.push(timing_path);
+    for p in &written {
         println!("wrote {}", p.display());
     }
+    println!(
+        "wrote {} plots under {}",
+        pictures.len() - 1,
+        dir.join("plots").display()
+    );
+    println!("report: {}", dir.join("report.html").display());
     Ok(())
 }
 

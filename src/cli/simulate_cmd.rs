@@ -105,6 +105,8 @@ fn fan(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(), Fail
         .map_err(Failure::other)?;
     let trace_path = args.out.join("trace.csv");
     output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
+    let (f7, f8) = motorsizer::plots::figures::fig7_8(&run).map_err(Failure::other)?;
+    write_plots(&args.out, &[f7, f8])?;
     let summary = FanSimulation::new(
         &study.name,
         motor.map(|m| m.id.as_str()),
@@ -183,6 +185,31 @@ fn traction(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(),
         .map_err(Failure::other)?;
     let trace_path = args.out.join("trace.csv");
     output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
+    let rows = run.trace.as_deref().unwrap_or(&[]);
+    let mut tt = motorsizer::plots::TractionTrace::default();
+    for r in rows {
+        tt.time_s.push(r.time_s);
+        tt.grade_pct.push(r.grade_pct);
+        tt.speed_ref_kmh.push(r.speed_ref_kmh);
+        tt.speed_kmh.push(r.speed_kmh);
+        tt.torque_nm.push(r.torque_nm);
+    }
+    let (f3, f4) = motorsizer::plots::figures::fig3_4(&tt, Some(motor)).map_err(Failure::other)?;
+    let env = motorsizer::plots::figures::operating_points(
+        "envelope-traction",
+        &motorsizer::plots::EnvelopePoints {
+            motor: motor.id.clone(),
+            drive: "traction".into(),
+            continuous: motor.continuous_envelope(),
+            peak: motor.peak_envelope(),
+            points: rows
+                .iter()
+                .map(|r| (r.motor_speed_rpm, r.torque_nm))
+                .collect(),
+        },
+    )
+    .map_err(Failure::other)?;
+    write_plots(&args.out, &[f3, f4, env])?;
     let seed_used = match study.simulation.road {
         RoadSource::Random(_) => Some(seed),
         RoadSource::Csv(_) => None,
@@ -207,5 +234,14 @@ fn traction(args: &SimulateArgs, study: &Study, catalog: &Catalog) -> Result<(),
     );
     println!("wrote {}", trace_path.display());
     println!("wrote {}", summary_path.display());
+    Ok(())
+}
+
+fn write_plots(dir: &std::path::Path, figs: &[motorsizer::plots::Figure]) -> Result<(), Failure> {
+    for f in figs {
+        let p = dir.join("plots").join(format!("{}.svg", f.id));
+        motorsizer::plots::write_svg(&p, &f.svg).map_err(Failure::other)?;
+        println!("wrote {}", p.display());
+    }
     Ok(())
 }

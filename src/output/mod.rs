@@ -2,9 +2,11 @@
 //!
 //! - [`summary`] writes `summary.json`;
 //! - [`designs_csv`] writes `designs.csv`;
-//! - [`simulation`]: `simulate`'s `summary.json`.
+//! - [`simulation`]: `simulate`'s `summary.json`;
+//! - [`pictures`]: the SVG figures under `plots/` and `report.html`.
 
 pub mod designs_csv;
+pub mod pictures;
 pub mod simulation;
 pub mod summary;
 

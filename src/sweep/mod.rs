@@ -38,7 +38,13 @@ pub struct SweepResult {
     pub fronts: [Vec<(Point<usize>, Outcome)>; 3],
     /// The feasible design of least DC energy per traction motor (the refinement's start).
     pub best_traction_per_motor: Vec<Outcome>,
+    /// (set mass, energy) of the first [`MAX_PLOTTED_PER_DRIVE`] feasible designs of each
+    /// drive, for the picture of every feasible set (bounded, so memory stays bounded).
+    pub feasible_points: [Vec<(f64, f64)>; 3],
 }
+
+/// Most feasible designs per drive kept for the Pareto picture.
+pub const MAX_PLOTTED_PER_DRIVE: usize = 2_000;
 
 fn drive_index(d: Drive) -> usize {
     match d {
@@ -71,6 +77,9 @@ impl SweepResult {
             return;
         }
         c.feasible += 1;
+        if self.feasible_points[k].len() < MAX_PLOTTED_PER_DRIVE {
+            self.feasible_points[k].push((o.metrics.set_mass_kg, o.metrics.energy_dc_kwh));
+        }
         let p = Point {
             a: o.metrics.set_mass_kg,
             b: o.metrics.energy_dc_kwh,
