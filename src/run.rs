@@ -62,6 +62,21 @@ pub fn run<E: From<SizingError>>(
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<RunResult, E> {
     let ctx = Context::new(study, catalog)?;
+    let sweep_result = sweep::run_sweep(
+        &ctx,
+        0..ctx.space.len(),
+        SweepResult::default(),
+        sink,
+        on_progress,
+    )?;
+    Ok(finish(&ctx, sweep_result)?)
+}
+
+/// Everything after the sweep: the reference calculation, the drive sets, the refinement and
+/// the lower bound, from the sweep's counts and fronts. A sweep assembled from shards or from
+/// an interrupted run's `designs.csv` gives the same result as one run in a single go.
+pub fn finish(ctx: &Context<'_>, sweep_result: SweepResult) -> Result<RunResult, SizingError> {
+    let (study, catalog) = (ctx.study, ctx.catalog);
     let (traction, traction_design) = match &study.traction.reference_motor {
         Some(id) => {
             let m = motor_for(catalog, "traction.reference_motor", id, Role::Traction)?;
@@ -83,7 +98,6 @@ pub fn run<E: From<SizingError>>(
     };
     let fan = reference::fan_reference(&study.fan)?;
     let hydraulic = reference::hydraulic_reference(study)?;
-    let sweep_result = sweep::run_sweep(&ctx, 0, sink, on_progress)?;
     let points = |d: Drive| -> Vec<_> {
         sweep_result
             .front(d)
@@ -96,7 +110,7 @@ pub fn run<E: From<SizingError>>(
         &points(Drive::Fan),
         &points(Drive::Hydraulic),
     );
-    let refined = refine::refine_traction(&ctx, &sweep_result.best_traction_per_motor);
+    let refined = refine::refine_traction(ctx, &sweep_result.best_traction_per_motor);
     let bound = bound::lower_bound(study, catalog).map_err(|e| e.to_string());
     Ok(RunResult {
         traction,

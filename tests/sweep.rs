@@ -195,3 +195,43 @@ fn designs_csv_names_units_and_binding_checks() {
         assert_eq!(r[0], k.to_string());
     }
 }
+
+#[test]
+fn designs_csv_reads_back_into_the_same_outcomes_and_the_same_results() {
+    use motorsizer::output::designs_csv::{read_outcomes, row};
+    let (a, _) = outputs();
+    let study = Study::load(Path::new(SMALL)).unwrap();
+    let catalog = Catalog::load(&study.catalog_path).unwrap();
+    let ctx = Context::new(&study, &catalog).unwrap();
+    let back = read_outcomes(
+        &a.join("designs.csv"),
+        &ctx.space,
+        &catalog,
+        study.sweep.required_seed_fraction,
+    )
+    .unwrap();
+    assert_eq!(back.len(), ctx.space.len());
+    // Every row serialises to the same cells again.
+    let (_, rows) = read_csv(&a.join("designs.csv"));
+    for (o, r) in back.iter().zip(&rows) {
+        assert_eq!(&row(o), r);
+    }
+    // The sweep assembled from the file finishes to the same summary as the run itself.
+    let mut sweep = motorsizer::sweep::SweepResult::default();
+    for o in &back {
+        sweep.add(o);
+    }
+    let result = motorsizer::run::finish(&ctx, sweep).unwrap();
+    let summary = motorsizer::output::summary::Summary::new(&study, &result);
+    let mut text = serde_json::to_string_pretty(&summary).unwrap();
+    text.push('\n');
+    assert_eq!(
+        text.as_bytes(),
+        std::fs::read(a.join("summary.json")).unwrap()
+    );
+    // A foreign file is refused with the row named.
+    let other = Study::load(Path::new("studies/paper-2018.toml")).unwrap();
+    let octx = Context::new(&other, &catalog).unwrap();
+    let e = read_outcomes(&a.join("designs.csv"), &octx.space, &catalog, 1.0).unwrap_err();
+    assert!(e.to_string().contains("designs.csv:"), "{e}");
+}

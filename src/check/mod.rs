@@ -78,8 +78,9 @@ impl Check {
     }
 }
 
-/// The check with the smallest margin among `checks` (a NaN margin first): the one that binds
-/// first, or the one most violated.
+/// The check with the smallest margin among `checks` (a NaN margin first; equal margins by
+/// name, so the answer does not depend on the order of `checks`): the one that binds first, or
+/// the one most violated.
 pub fn binding(checks: &[Check]) -> Option<&Check> {
     checks.iter().min_by(|a, b| {
         let (x, y) = (a.margin(), b.margin());
@@ -88,6 +89,7 @@ pub fn binding(checks: &[Check]) -> Option<&Check> {
             (false, true) => std::cmp::Ordering::Greater,
             _ => x.total_cmp(&y),
         }
+        .then_with(|| a.name.cmp(b.name))
     })
 }
 

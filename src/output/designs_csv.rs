@@ -201,3 +201,151 @@ impl DesignsWriter {
         std::fs::rename(&tmp, &path).map_err(io(&path))
     }
 }
+
+/// Why a `designs.csv` cannot be read back.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// The file could not be read or is not CSV.
+    #[error("{path}: {message}")]
+    Csv {
+        /// File.
+        path: String,
+        /// Cause.
+        message: String,
+    },
+    /// The header is not this version's.
+    #[error("{path}: the header is not that of a motorsizer {} designs.csv", env!("CARGO_PKG_VERSION"))]
+    Header {
+        /// File.
+        path: String,
+    },
+    /// A row does not belong to this study's design space.
+    #[error("{path}:{line}: {message}")]
+    Row {
+        /// File.
+        path: String,
+        /// 1-based line.
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Reads the rows of a `designs.csv` (or of an interrupted run's partial one) back into
+/// outcomes, checking that each row is the design of that id in `space` with the same motor.
+/// Floats are written in Rust's shortest round-trip form, so the outcomes are bit-identical to
+/// the evaluated ones. A trailing partial line (a run killed mid-write) is ignored.
+pub fn read_outcomes(
+    path: &Path,
+    space: &crate::sweep::DesignSpace,
+    catalog: &crate::catalog::Catalog,
+    required_seed_fraction: f64,
+) -> Result<Vec<Outcome>, ReadError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read(path).map_err(|e| ReadError::Csv {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
+    // Only complete lines: a killed writer may leave half a row at the end.
+    let end = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let mut rdr = csv::ReaderBuilder::new().from_reader(&text[..end]);
+    let header: Vec<String> = rdr
+        .headers()
+        .map_err(|e| ReadError::Csv {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?
+        .iter()
+        .map(String::from)
+        .collect();
+    if header != self::header() {
+        return Err(ReadError::Header { path: shown });
+    }
+    let mut out = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| ReadError::Csv {
+            path: shown.clone(),
+            message: e.to_string(),
+        })?;
+        let line = rec.position().map_or(0, |p| p.line());
+        let bad = |message: String| ReadError::Row {
+            path: shown.clone(),
+            line,
+            message,
+        };
+        let f = |k: usize| -> Result<f64, ReadError> {
+            rec[k].parse::<f64>().map_err(|_| {
+                bad(format!(
+                    "column {}: {:?} is not a number",
+                    header[k], &rec[k]
+                ))
+            })
+        };
+        let id: usize = rec[0]
+            .parse()
+            .map_err(|_| bad(format!("design_id {:?}", &rec[0])))?;
+        if let Some(prev) = out.last().map(|o: &Outcome| o.id)
+            && id != prev + 1
+        {
+            return Err(bad(format!(
+                "design_id {id} follows {prev}: rows out of order"
+            )));
+        }
+        let spec = space
+            .get(id)
+            .ok_or_else(|| bad(format!("design_id {id} is not in this study's space")))?;
+        let motor = &catalog.motors()[spec.motor()];
+        if rec[1] != *spec.drive().as_str() || rec[2] != motor.id {
+            return Err(bad(format!(
+                "design {id} is {} {} in this study, not {} {}",
+                spec.drive().as_str(),
+                motor.id,
+                &rec[1],
+                &rec[2]
+            )));
+        }
+        let numerical =
+            (!rec[header.len() - 1].is_empty()).then(|| rec[header.len() - 1].to_string());
+        let metric = |k: usize| -> Result<f64, ReadError> {
+            if numerical.is_some() { Ok(0.0) } else { f(k) }
+        };
+        let metrics = crate::sweep::Metrics {
+            rms_torque_nm: metric(10)?,
+            peak_torque_nm: metric(11)?,
+            thermal_peak_winding_c: metric(12)?,
+            thermal_margin_k: metric(13)?,
+            energy_shaft_kwh: metric(14)?,
+            energy_dc_kwh: metric(15)?,
+            energy_zero_emission_kwh: metric(16)?,
+            battery_mass_kg: metric(17)?,
+            set_mass_kg: metric(18)?,
+        };
+        let mut checks = Vec::new();
+        for (k, (name, unit)) in CHECK_COLUMNS.iter().enumerate() {
+            let c = 19 + 3 * k;
+            if !rec[c].is_empty() {
+                checks.push(crate::check::Check::at_least(name, f(c)?, f(c + 1)?, unit));
+            }
+        }
+        let seeds = if rec[8].is_empty() {
+            None
+        } else {
+            Some((
+                rec[8].parse().map_err(|_| bad("seeds_passed".into()))?,
+                rec[9].parse().map_err(|_| bad("seeds_total".into()))?,
+            ))
+        };
+        out.push(Outcome {
+            id,
+            spec,
+            motor_id: motor.id.clone(),
+            motor_mass_kg: f(3)?,
+            checks,
+            metrics,
+            seeds,
+            numerical,
+            required_seed_fraction,
+        });
+    }
+    Ok(out)
+}

@@ -112,18 +112,19 @@ impl SweepResult {
     }
 }
 
-/// Evaluates designs `start..` of the context's space in parallel, hands every outcome to
-/// `sink` in design order, and returns the counts and fronts of the designs from `start` on.
+/// Evaluates the designs `ids` of the context's space in parallel, hands every outcome to
+/// `sink` in design order, and adds it to `result` (which may already hold the outcomes of
+/// earlier designs, e.g. read back from an interrupted run).
 pub fn run_sweep<E>(
     ctx: &Context<'_>,
-    start: usize,
+    ids: std::ops::Range<usize>,
+    mut result: SweepResult,
     sink: &mut dyn FnMut(&Outcome) -> Result<(), E>,
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<SweepResult, E> {
-    let mut result = SweepResult::default();
     run_blocks(
-        start,
-        ctx.space.len(),
+        ids.start,
+        ids.end.min(ctx.space.len()),
         BLOCK_SIZE,
         &|i| ctx.evaluate(i),
         &mut |_, o: Outcome| {
