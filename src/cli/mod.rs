@@ -19,7 +19,8 @@ pub const EXIT_OTHER: u8 = 1;
 /// Picks a vehicle's electric drives (traction, centrifugal fan, electrohydraulic pump) from
 /// real motor catalogs by simulation and optimisation.
 ///
-/// Without a subcommand, runs the default study `studies/sweeper.toml`.
+/// Without a subcommand, runs the default study `studies/sweeper.toml` into `results/sweeper/`
+/// (continuing, or reproducing, an earlier run there).
 #[derive(Debug, Parser)]
 #[command(name = "motorsizer", version, about, long_about = None)]
 pub struct Cli {
@@ -70,6 +71,9 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
             study: PathBuf::from(DEFAULT_STUDY),
             out: None,
             jobs: None,
+            // Without arguments, a second run continues or reproduces the first one.
+            resume: true,
+            force: false,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
         Some(Command::Simulate(args)) => simulate_cmd::run(args),

@@ -6,7 +6,9 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use motorsizer::catalog::Catalog;
-use motorsizer::output::{self, OutputError, designs_csv::DesignsWriter, summary::Summary};
+use motorsizer::output::designs_csv::{self, DesignsWriter};
+use motorsizer::output::identity::{MARKER, RunMarker};
+use motorsizer::output::{self, OutputError, summary::Summary};
 use motorsizer::paper::Relation;
 use motorsizer::reference::SizingError;
 use motorsizer::study::Study;
@@ -24,6 +26,13 @@ pub struct RunArgs {
     /// Worker threads (default: all cores). The results are the same for any number.
     #[arg(long)]
     pub jobs: Option<usize>,
+    /// Continue an interrupted run of the same study in the output folder from its last
+    /// completed design; the results are byte-identical to an uninterrupted run.
+    #[arg(long)]
+    pub resume: bool,
+    /// Overwrite an output folder that holds results of another study (or of this one).
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
 }
 
 /// What can stop a run after its inputs were read.
@@ -55,6 +64,15 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let designs_path = dir.join("designs.csv");
+    let partial = designs_csv::partial_path(&designs_path);
+    let marker = RunMarker::of(&study.name, &args.study, &study.catalog_path)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
+    let resume = decide(&args, &dir, &marker, &partial, &designs_path)?;
+    if !resume {
+        let _ = std::fs::remove_file(&partial);
+    }
+    output::write_json(&dir.join(MARKER), &marker).map_err(Failure::other)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -67,14 +85,40 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         )
         .map_err(Failure::other)?,
     );
-    // designs.csv is created lazily, on the first outcome: a study that fails before the sweep
-    // writes nothing.
-    let designs_path = dir.join("designs.csv");
-    let mut writer: Option<DesignsWriter> = None;
-    let result = pool.install(|| {
-        motorsizer::run::run(
-            &study,
+    let ctx = motorsizer::sweep::Context::new(&study, &catalog)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
+    // An interrupted run's complete rows are read back (bit-identical) and the sweep goes on
+    // after them.
+    let (mut initial, mut writer, mut start) = (motorsizer::sweep::SweepResult::default(), None, 0);
+    if resume {
+        let (done, bytes) = designs_csv::read_outcomes_with_length(
+            &partial,
+            &ctx.space,
             &catalog,
+            study.sweep.required_seed_fraction,
+        )
+        .map_err(|e| {
+            Failure::bad_input(format!(
+                "{e}\n(the partial results cannot be resumed; use --force to start over)"
+            ))
+        })?;
+        for o in &done {
+            initial.add(o);
+        }
+        eprintln!(
+            "resuming {}: {} of {} designs already done",
+            dir.display(),
+            done.len(),
+            ctx.space.len()
+        );
+        writer = Some(DesignsWriter::resume(&designs_path, bytes).map_err(Failure::other)?);
+        start = done.len();
+    }
+    let result = pool.install(|| {
+        let sweep = motorsizer::sweep::run_sweep(
+            &ctx,
+            start..ctx.space.len(),
+            initial,
             &mut |o| {
                 if writer.is_none() {
                     writer =
@@ -90,7 +134,8 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
                 bar.set_length(p.total as u64);
                 bar.set_position(p.done as u64);
             },
-        )
+        )?;
+        motorsizer::run::finish(&ctx, sweep).map_err(RunFailure::Sizing)
     });
     bar.finish_and_clear();
     let result = result.map_err(|e| match e {
@@ -137,6 +182,65 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     );
     println!("report: {}", dir.join("report.html").display());
     Ok(())
+}
+
+/// Whether to resume, after checking that the output folder may be written: results of
+/// another study (or changed inputs) need `--force`; an interrupted run of this study needs
+/// `--resume` (or `--force`); complete results of this study need `--force` to be recomputed.
+fn decide(
+    args: &RunArgs,
+    dir: &std::path::Path,
+    marker: &RunMarker,
+    partial: &std::path::Path,
+    designs: &std::path::Path,
+) -> Result<bool, Failure> {
+    if args.force {
+        return Ok(false);
+    }
+    let shown = dir.display();
+    let has_results = designs.exists() || dir.join("summary.json").exists();
+    match RunMarker::read(dir) {
+        Some(m) if &m != marker => Err(Failure::bad_input(format!(
+            "{shown} holds results of study {:?} (study {}, catalog {}, motorsizer {}), not of \
+             this one (study {}, catalog {}, motorsizer {}); use --force to overwrite them or \
+             --out to write elsewhere",
+            m.study,
+            m.study_hash,
+            m.catalog_hash,
+            m.tool_version,
+            marker.study_hash,
+            marker.catalog_hash,
+            marker.tool_version
+        ))),
+        Some(_) if partial.exists() => {
+            if args.resume {
+                Ok(true)
+            } else {
+                Err(Failure::bad_input(format!(
+                    "{shown} holds an interrupted run of this study ({} exists); use --resume to \
+                     continue it or --force to start over",
+                    partial.display()
+                )))
+            }
+        }
+        Some(_) if has_results && args.resume && designs.exists() => {
+            // Nothing left to evaluate: the complete rows are read back and the results
+            // written again, byte for byte the same.
+            std::fs::rename(designs, partial).map_err(|e| {
+                Failure::other(format!("{}: cannot reopen: {e}", designs.display()))
+            })?;
+            Ok(true)
+        }
+        Some(_) if has_results => Err(Failure::bad_input(format!(
+            "{shown} already holds the complete results of this study; use --force to \
+             compute them again"
+        ))),
+        None if has_results || partial.exists() => Err(Failure::bad_input(format!(
+            "{shown} holds results that are not marked as this study's ({MARKER} is missing); \
+             use --force to overwrite them or --out to write elsewhere"
+        ))),
+        _ => Ok(false),
+    }
 }
 
 fn print_summary(s: &Summary) {

@@ -156,23 +156,30 @@ fn csv_err(path: &Path, e: csv::Error) -> OutputError {
     }
 }
 
+/// The name a `designs.csv` has while it is being written (`designs.csv.partial`): complete
+/// rows are flushed as they come, so an interrupted run leaves every finished row there for
+/// `--resume`, and never a half-written `designs.csv`.
+pub fn partial_path(path: &Path) -> PathBuf {
+    let mut name = path
+        .file_name()
+        .map_or_else(|| "designs.csv".into(), |n| n.to_os_string());
+    name.push(".partial");
+    path.with_file_name(name)
+}
+
 impl DesignsWriter {
-    /// Starts `path` (written under a temporary name until [`finish`](Self::finish)).
+    /// Starts `path`, written as [`partial_path`] until [`finish`](Self::finish).
     pub fn create(path: &Path) -> Result<DesignsWriter, OutputError> {
         let dir = path
             .parent()
             .filter(|d| !d.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir).map_err(io(dir))?;
-        let tmp = dir.join(format!(
-            ".{}.{}.tmp",
-            path.file_name()
-                .map_or("designs.csv".into(), |n| n.to_string_lossy()),
-            std::process::id()
-        ));
+        let tmp = partial_path(path);
         let file = File::create(&tmp).map_err(io(&tmp))?;
         let mut csv = csv::Writer::from_writer(BufWriter::new(file));
         csv.write_record(header()).map_err(|e| csv_err(&tmp, e))?;
+        csv.flush().map_err(io(&tmp))?;
         Ok(DesignsWriter {
             csv,
             tmp,
@@ -180,11 +187,33 @@ impl DesignsWriter {
         })
     }
 
-    /// Appends one outcome.
+    /// Continues the partial file of `path` after its first `keep_bytes` bytes (the header and
+    /// the complete rows read back by [`read_outcomes`]); anything after them is cut off.
+    pub fn resume(path: &Path, keep_bytes: u64) -> Result<DesignsWriter, OutputError> {
+        let tmp = partial_path(path);
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&tmp)
+            .map_err(io(&tmp))?;
+        file.set_len(keep_bytes).map_err(io(&tmp))?;
+        let mut file = file;
+        std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0)).map_err(io(&tmp))?;
+        let csv = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(BufWriter::new(file));
+        Ok(DesignsWriter {
+            csv,
+            tmp,
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends one outcome and flushes it to the file.
     pub fn write(&mut self, o: &Outcome) -> Result<(), OutputError> {
         self.csv
             .write_record(row(o))
-            .map_err(|e| csv_err(&self.tmp, e))
+            .map_err(|e| csv_err(&self.tmp, e))?;
+        self.csv.flush().map_err(io(&self.tmp))
     }
 
     /// Flushes, syncs and renames the file into place.
@@ -241,6 +270,17 @@ pub fn read_outcomes(
     catalog: &crate::catalog::Catalog,
     required_seed_fraction: f64,
 ) -> Result<Vec<Outcome>, ReadError> {
+    read_outcomes_with_length(path, space, catalog, required_seed_fraction).map(|(o, _)| o)
+}
+
+/// As [`read_outcomes`], also giving the length in bytes of the complete rows read (where a
+/// resumed run continues writing).
+pub fn read_outcomes_with_length(
+    path: &Path,
+    space: &crate::sweep::DesignSpace,
+    catalog: &crate::catalog::Catalog,
+    required_seed_fraction: f64,
+) -> Result<(Vec<Outcome>, u64), ReadError> {
     let shown = path.display().to_string();
     let text = std::fs::read(path).map_err(|e| ReadError::Csv {
         path: shown.clone(),
@@ -347,5 +387,5 @@ pub fn read_outcomes(
             required_seed_fraction,
         });
     }
-    Ok(out)
+    Ok((out, end as u64))
 }

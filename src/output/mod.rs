@@ -6,6 +6,7 @@
 //! - [`pictures`]: the SVG figures under `plots/` and `report.html`.
 
 pub mod designs_csv;
+pub mod identity;
 pub mod pictures;
 pub mod simulation;
 pub mod summary;

@@ -1,0 +1,64 @@
+//! Which study and catalog an output folder holds: a marker written when a run starts, so a
+//! later run can tell its own interrupted work (resume) from another study's results (refuse
+//! without `--force`).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+/// FNV-1a, 64 bit: an identity check of file contents (not a security hash).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The marker file's name inside an output folder.
+pub const MARKER: &str = "motorsizer-run.json";
+
+/// What an output folder holds.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RunMarker {
+    /// Study name.
+    pub study: String,
+    /// FNV-1a of the study file's bytes, hex.
+    pub study_hash: String,
+    /// FNV-1a of the catalog file's bytes, hex.
+    pub catalog_hash: String,
+    /// motorsizer version.
+    pub tool_version: String,
+}
+
+impl RunMarker {
+    /// The marker of `study` (name) read from `study_path` with the catalog at `catalog_path`.
+    pub fn of(name: &str, study_path: &Path, catalog_path: &Path) -> std::io::Result<RunMarker> {
+        Ok(RunMarker {
+            study: name.to_string(),
+            study_hash: format!("{:016x}", fnv1a64(&std::fs::read(study_path)?)),
+            catalog_hash: format!("{:016x}", fnv1a64(&std::fs::read(catalog_path)?)),
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        })
+    }
+
+    /// The marker in `dir`, if there is a readable one.
+    pub fn read(dir: &Path) -> Option<RunMarker> {
+        let bytes = std::fs::read(dir.join(MARKER)).ok()?;
+        serde_json::from_slice(&bytes).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_reference_values() {
+        // Published FNV-1a 64 test vectors.
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+    }
+}

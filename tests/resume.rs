@@ -1,0 +1,119 @@
+//! Interrupted runs: `kill -9` at a random point of a real run leaves no half-written output
+//! file, and `--resume` ends with output byte-identical to an uninterrupted run. Output folders
+//! of another study are never overwritten without `--force`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const MEDIUM: &str = "tests/data/studies/medium.toml";
+const FILES: [&str; 4] = ["designs.csv", "pareto.csv", "best.csv", "summary.json"];
+
+fn motorsizer() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_motorsizer"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("motorsizer-resume-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(study: &str, out: &Path, extra: &[&str]) -> std::process::Output {
+    motorsizer()
+        .args(["run", study, "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// A pseudo-random fraction in [0, 1) from the clock: each test run kills at another point.
+fn random_fraction() -> f64 {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .subsec_nanos();
+    f64::from(nanos % 1_000_000) / 1_000_000.0
+}
+
+#[test]
+fn a_killed_run_resumes_to_the_same_bytes() {
+    let reference = scratch("reference");
+    let t0 = Instant::now();
+    let o = run(MEDIUM, &reference, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let full = t0.elapsed();
+
+    let dir = scratch("killed");
+    let mut killed_mid_run = false;
+    for attempt in 0..4 {
+        let _ = std::fs::remove_dir_all(&dir);
+        // Somewhere in the first three quarters of the run (sooner on each retry).
+        let f = (0.15 + 0.6 * random_fraction()) / f64::from(1 + attempt);
+        let mut child = motorsizer()
+            .args(["run", MEDIUM, "--out"])
+            .arg(&dir)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_secs_f64(full.as_secs_f64() * f));
+        child.kill().unwrap(); // SIGKILL
+        child.wait().unwrap();
+        if dir.join("designs.csv.partial").exists() && !dir.join("summary.json").exists() {
+            killed_mid_run = true;
+            break;
+        }
+    }
+    assert!(
+        killed_mid_run,
+        "could not kill the run while it was sweeping"
+    );
+    // Nothing half-written is in place: no final file exists, only the partial one.
+    for f in FILES {
+        assert!(!dir.join(f).exists(), "{f} exists after the kill");
+    }
+    // Without --resume the same study refuses, naming the way out.
+    let o = run(MEDIUM, &dir, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--resume"));
+    // --resume completes it, byte for byte as the uninterrupted run.
+    let o = run(MEDIUM, &dir, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in FILES {
+        assert!(
+            std::fs::read(dir.join(f)).unwrap() == std::fs::read(reference.join(f)).unwrap(),
+            "{f} differs after resuming"
+        );
+    }
+    assert!(!dir.join("designs.csv.partial").exists());
+}
+
+#[test]
+fn results_are_never_silently_overwritten() {
+    let dir = scratch("guard");
+    let small = "tests/data/studies/small.toml";
+    assert!(run(small, &dir, &[]).status.success());
+    let before = std::fs::read(dir.join("summary.json")).unwrap();
+    // Another study: refused, exit 2, the folder's study named.
+    let o = run("studies/paper-2018.toml", &dir, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("\"small\"") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+    // The same study again: refused too (complete results), unless resumed or forced.
+    let o = run(small, &dir, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    let o = run(small, &dir, &["--resume"]);
+    assert!(o.status.success());
+    assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+    // --force overwrites with the other study's results.
+    let o = run("studies/paper-2018.toml", &dir, &["--force"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_ne!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+}
