@@ -46,11 +46,11 @@ fn a_killed_run_resumes_to_the_same_bytes() {
     let full = t0.elapsed();
 
     let dir = scratch("killed");
+    let partial = dir.join("designs.csv.partial");
+    let rows = |p: &Path| std::fs::read(p).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count());
     let mut killed_mid_run = false;
     for attempt in 0..4 {
         let _ = std::fs::remove_dir_all(&dir);
-        // Somewhere in the first three quarters of the run (sooner on each retry).
-        let f = (0.15 + 0.6 * random_fraction()) / f64::from(1 + attempt);
         let mut child = motorsizer()
             .args(["run", MEDIUM, "--out"])
             .arg(&dir)
@@ -58,10 +58,16 @@ fn a_killed_run_resumes_to_the_same_bytes() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
+        // Wait for the first completed block, then kill at a random point of the rest.
+        let t = Instant::now();
+        while rows(&partial) < 2 && t.elapsed() < full * 2 {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        let f = 0.5 * random_fraction() / f64::from(1 + attempt);
         std::thread::sleep(Duration::from_secs_f64(full.as_secs_f64() * f));
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
-        if dir.join("designs.csv.partial").exists() && !dir.join("summary.json").exists() {
+        if rows(&partial) >= 2 && !dir.join("summary.json").exists() {
             killed_mid_run = true;
             break;
         }

@@ -64,6 +64,8 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&study.name));
+    let ctx = motorsizer::sweep::Context::new(&study, &catalog)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
     let designs_path = dir.join("designs.csv");
     let partial = designs_csv::partial_path(&designs_path);
     let marker = RunMarker::of(&study.name, &args.study, &study.catalog_path)
@@ -85,12 +87,11 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         )
         .map_err(Failure::other)?,
     );
-    let ctx = motorsizer::sweep::Context::new(&study, &catalog)
-        .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
     // An interrupted run's complete rows are read back (bit-identical) and the sweep goes on
     // after them.
-    let (mut initial, mut writer, mut start) = (motorsizer::sweep::SweepResult::default(), None, 0);
-    if resume {
+    let mut initial = motorsizer::sweep::SweepResult::default();
+    let mut start = 0;
+    let mut writer = if resume {
         let (done, bytes) = designs_csv::read_outcomes_with_length(
             &partial,
             &ctx.space,
@@ -111,25 +112,17 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
             done.len(),
             ctx.space.len()
         );
-        writer = Some(DesignsWriter::resume(&designs_path, bytes).map_err(Failure::other)?);
         start = done.len();
-    }
+        DesignsWriter::resume(&designs_path, bytes).map_err(Failure::other)?
+    } else {
+        DesignsWriter::create(&designs_path).map_err(Failure::other)?
+    };
     let result = pool.install(|| {
         let sweep = motorsizer::sweep::run_sweep(
             &ctx,
             start..ctx.space.len(),
             initial,
-            &mut |o| {
-                if writer.is_none() {
-                    writer =
-                        Some(DesignsWriter::create(&designs_path).map_err(RunFailure::Output)?);
-                }
-                writer
-                    .as_mut()
-                    .expect("created above")
-                    .write(o)
-                    .map_err(RunFailure::Output)
-            },
+            &mut |o| writer.write(o).map_err(RunFailure::Output),
             &|p| {
                 bar.set_length(p.total as u64);
                 bar.set_position(p.done as u64);
@@ -144,12 +137,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         RunFailure::Sizing(e) => Failure::bad_input(format!("{}: {e}", args.study.display())),
         RunFailure::Output(e) => Failure::other(e),
     })?;
-    match writer {
-        Some(w) => w.finish().map_err(Failure::other)?,
-        None => DesignsWriter::create(&designs_path)
-            .and_then(DesignsWriter::finish)
-            .map_err(Failure::other)?,
-    }
+    writer.finish().map_err(Failure::other)?;
     let (summary, mut written) =
         output::write_run(&dir, &study, &result).map_err(Failure::other)?;
     let pictures = output::pictures::write(&dir, &study, &catalog, &result, &summary)

@@ -152,6 +152,14 @@ impl<'a> Context<'a> {
     /// motor's thermal model.
     pub fn new(study: &'a Study, catalog: &'a Catalog) -> Result<Context<'a>, SizingError> {
         let space = DesignSpace::new(study, catalog)?;
+        if let Some(id) = &study.traction.reference_motor {
+            crate::reference::motor_for(
+                catalog,
+                "traction.reference_motor",
+                id,
+                crate::catalog::Role::Traction,
+            )?;
+        }
         let mut thermal: Vec<Option<Result<ThermalModel, String>>> =
             vec![None; catalog.motors().len()];
         for id in 0..space.len() {

@@ -15,7 +15,7 @@ use crate::optim::pareto::{Point, front};
 
 /// Designs evaluated per parallel block: large enough to keep every core busy, small enough
 /// that memory does not grow with the sweep.
-pub const BLOCK_SIZE: usize = 256;
+pub const BLOCK_SIZE: usize = 64;
 
 /// Counts of one drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
