@@ -339,7 +339,12 @@ impl<'a> Context<'a> {
         let req = &study.requirements;
         let (cont, peak) = (m.continuous_envelope(), m.peak_envelope());
         let grade = |env: &Envelope| grade_available_pct(study, &g, env);
-        let top = traction::top_speed_m_s(&study.vehicle, &g, &cont).map_err(|e| e.to_string())?;
+        // A motor that cannot overcome the flat road load has no top speed: 0 km/h.
+        let top_m_s = match traction::top_speed_m_s(&study.vehicle, &g, &cont) {
+            Ok(t) => t.speed_m_s,
+            Err(crate::PhysicsError::Unreachable(_)) => 0.0,
+            Err(e) => return Err(e.to_string()),
+        };
         out.checks.push(Check::at_least(
             "grade_cont",
             rad_to_grade_pct(req.cont_grade_rad),
@@ -355,7 +360,7 @@ impl<'a> Context<'a> {
         out.checks.push(Check::at_least(
             "top_speed",
             m_s_to_kmh(req.top_speed_m_s),
-            m_s_to_kmh(top.speed_m_s),
+            m_s_to_kmh(top_m_s),
             "kmh",
         ));
         let params = simulate::traction_params(study, m, Some(ratio)).map_err(|e| e.to_string())?;
