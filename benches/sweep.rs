@@ -1,0 +1,72 @@
+//! Design evaluation and set optimisation: one design of each drive of the default study
+//! (full simulation on every road profile, thermal check, energy), and the exact Pareto front
+//! of the drive sets over 1000 designs per drive (10⁹ implied sets).
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use motorsizer::catalog::Catalog;
+use motorsizer::optim::pareto::Point;
+use motorsizer::optim::sets::set_front;
+use motorsizer::study::Study;
+use motorsizer::sweep::{Context, DesignSpec};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn evaluate(c: &mut Criterion) {
+    let study = Study::load(Path::new("studies/sweeper.toml")).unwrap();
+    let catalog = Catalog::load(&study.catalog_path).unwrap();
+    let ctx = Context::new(&study, &catalog).unwrap();
+    let idx = |id: &str| catalog.motors().iter().position(|m| m.id == id).unwrap();
+    let mut g = c.benchmark_group("evaluate");
+    g.sample_size(10);
+    let traction = DesignSpec::Traction {
+        motor: idx("emrax-348-hv-lc"),
+        ratio: 9.5,
+    };
+    g.bench_function("traction design, 16 one-hour missions + thermal + energy", |b| {
+        b.iter(|| black_box(ctx.evaluate_spec(0, traction)))
+    });
+    let fan = DesignSpec::Fan {
+        motor: idx("emrax-188-hv-lc"),
+        set_point_rad_s: 3300.0 * std::f64::consts::PI / 30.0,
+        open_fraction: 0.2,
+        period_s: 460.0,
+    };
+    g.bench_function("fan design, start-up + one period + thermal + energy", |b| {
+        b.iter(|| black_box(ctx.evaluate_spec(0, fan)))
+    });
+    let hyd = DesignSpec::Hydraulic {
+        motor: idx("emrax-208-hv-lc"),
+    };
+    g.bench_function("hydraulic design, every scenario", |b| {
+        b.iter(|| black_box(ctx.evaluate_spec(0, hyd)))
+    });
+    g.finish();
+}
+
+/// 1000 points per drive scattered around a trade-off curve (seeded).
+fn drive_points(seed: u64, offset: usize) -> Vec<Point<usize>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..1000)
+        .map(|k| {
+            let m: f64 = rng.random_range(5.0..100.0);
+            Point {
+                a: m,
+                b: 200.0 / m + rng.random_range(0.0..5.0),
+                key: offset + k,
+            }
+        })
+        .collect()
+}
+
+fn sets(c: &mut Criterion) {
+    let (t, f, h) = (drive_points(1, 0), drive_points(2, 1000), drive_points(3, 2000));
+    c.bench_function("set front, 1000 designs per drive (1e9 sets)", |b| {
+        b.iter(|| black_box(set_front(&t, &f, &h)))
+    });
+}
+
+criterion_group!(benches, evaluate, sets);
+criterion_main!(benches);
