@@ -241,6 +241,23 @@ fn the_binary_writes_the_summary_keys_and_prints_the_comparison() {
         "/inputs/gear_ratio",
         "/inputs/mass_kg",
         "/inputs/fan_rated_power_kw",
+        // Losses, energy and the thermal check of the three drives, and the battery.
+        "/traction/rms_torque_nm",
+        "/traction/thermal_peak_winding_c",
+        "/traction/thermal_margin_k",
+        "/traction/energy_shaft_kwh",
+        "/traction/energy_dc_kwh",
+        "/fan/thermal_peak_winding_c",
+        "/fan/thermal_margin_k",
+        "/fan/energy_shaft_kwh",
+        "/fan/energy_dc_kwh",
+        "/hydraulic/rms_torque_nm",
+        "/hydraulic/thermal_peak_winding_c",
+        "/hydraulic/thermal_margin_k",
+        "/hydraulic/energy_shaft_kwh",
+        "/hydraulic/energy_dc_kwh",
+        "/battery/battery_kwh",
+        "/battery/battery_mass_kg",
     ] {
         num(key);
     }
@@ -248,4 +265,24 @@ fn the_binary_writes_the_summary_keys_and_prints_the_comparison() {
     assert!((num("/hydraulic/p_rms_total_kw") - 8.37).abs() <= 0.01);
     assert!((num("/inputs/c_rr") - 0.015).abs() < 1e-12);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn energy_and_thermal_figures_of_the_paper_drives_are_consistent() {
+    let s = summary();
+    let t = s.traction.as_ref().unwrap().design.as_ref().unwrap();
+    // DC energy exceeds shaft energy by the losses (motoring missions).
+    assert!(t.energy_dc_kwh > t.energy_shaft_kwh && t.energy_shaft_kwh > 0.0, "{t:?}");
+    // The thermal margin is the limit minus the peak (the EMRAX limit is 120 C).
+    assert!((t.thermal_margin_k - (120.0 - t.thermal_peak_winding_c)).abs() < 1e-9);
+    let h = s.hydraulic.design.as_ref().unwrap();
+    // The pump motor delivers eq. (12)'s RMS power at the pump speed: RMS torque = P/omega.
+    let w = motorsizer::units::rpm_to_rad_s(s.hydraulic.reference.pump_speed_rpm);
+    let rms = h.rms_torque_nm.unwrap();
+    assert!((rms - 1e3 * s.hydraulic.reference.p_rms_total_kw / w).abs() < 1e-9);
+    // Shaft energy per shift: the mean summed power over the 8 h shift.
+    let b = s.battery.as_ref().unwrap();
+    assert!(b.battery_kwh > b.zero_emission_energy_kwh && b.battery_mass_kg > 0.0);
+    // battery mass = zero-emission energy / (specific energy x usable depth of discharge)
+    assert!((b.battery_mass_kg - 1e3 * b.zero_emission_energy_kwh / (140.0 * 0.8)).abs() < 1e-6);
 }
