@@ -25,18 +25,20 @@ fn evaluate(c: &mut Criterion) {
         motor: idx("emrax-348-hv-lc"),
         ratio: 9.5,
     };
-    g.bench_function("traction design, 16 one-hour missions + thermal + energy", |b| {
-        b.iter(|| black_box(ctx.evaluate_spec(0, traction)))
-    });
+    g.bench_function(
+        "traction design, 16 one-hour missions + thermal + energy",
+        |b| b.iter(|| black_box(ctx.evaluate_spec(0, traction))),
+    );
     let fan = DesignSpec::Fan {
         motor: idx("emrax-188-hv-lc"),
         set_point_rad_s: 3300.0 * std::f64::consts::PI / 30.0,
         open_fraction: 0.2,
         period_s: 460.0,
     };
-    g.bench_function("fan design, start-up + one period + thermal + energy", |b| {
-        b.iter(|| black_box(ctx.evaluate_spec(0, fan)))
-    });
+    g.bench_function(
+        "fan design, start-up + one period + thermal + energy",
+        |b| b.iter(|| black_box(ctx.evaluate_spec(0, fan))),
+    );
     let hyd = DesignSpec::Hydraulic {
         motor: idx("emrax-208-hv-lc"),
     };
@@ -62,7 +64,11 @@ fn drive_points(seed: u64, offset: usize) -> Vec<Point<usize>> {
 }
 
 fn sets(c: &mut Criterion) {
-    let (t, f, h) = (drive_points(1, 0), drive_points(2, 1000), drive_points(3, 2000));
+    let (t, f, h) = (
+        drive_points(1, 0),
+        drive_points(2, 1000),
+        drive_points(3, 2000),
+    );
     c.bench_function("set front, 1000 designs per drive (1e9 sets)", |b| {
         b.iter(|| black_box(set_front(&t, &f, &h)))
     });

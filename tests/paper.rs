@@ -272,7 +272,10 @@ fn energy_and_thermal_figures_of_the_paper_drives_are_consistent() {
     let s = summary();
     let t = s.traction.as_ref().unwrap().design.as_ref().unwrap();
     // DC energy exceeds shaft energy by the losses (motoring missions).
-    assert!(t.energy_dc_kwh > t.energy_shaft_kwh && t.energy_shaft_kwh > 0.0, "{t:?}");
+    assert!(
+        t.energy_dc_kwh > t.energy_shaft_kwh && t.energy_shaft_kwh > 0.0,
+        "{t:?}"
+    );
     // The thermal margin is the limit minus the peak (the EMRAX limit is 120 C).
     assert!((t.thermal_margin_k - (120.0 - t.thermal_peak_winding_c)).abs() < 1e-9);
     let h = s.hydraulic.design.as_ref().unwrap();

@@ -15,15 +15,15 @@ use crate::plots::{EnvelopePoints, TractionTrace, write_svg};
 use crate::report::{self, CheckRow, DriveChecks, PaperRow, Report, Table};
 use crate::run::RunResult;
 use crate::sim::{
-    DormandPrince45, FanRunOptions, FanTraceRow, Tolerance, TractionRunOptions, TractionTraceRow,
-    run_fan_with, run_traction,
+    DormandPrince45, FanRunOptions, Tolerance, TractionRunOptions, TractionTraceRow, run_fan_with,
+    run_traction,
 };
 use crate::simulate;
 use crate::study::Study;
-use crate::sweep::mission::{Sample, bin};
+use crate::sweep::mission::{Sample, bin, samples};
 use crate::sweep::{DesignSpec, Drive, Outcome};
 use crate::thermal::{Periodic, ThermalModel, ThermalSettings};
-use crate::units::{m_s_to_kmh, rad_s_to_rpm, rpm_to_rad_s};
+use crate::units::{m_s_to_kmh, rad_s_to_rpm};
 
 use super::OutputError;
 use super::summary::{Summary, set_members};
@@ -97,26 +97,6 @@ fn fan_run(
         ..FanRunOptions::default()
     };
     run_fan_with(&p, &options, &DormandPrince45).ok()
-}
-
-fn fan_samples(rows: &[FanTraceRow]) -> Vec<Sample> {
-    rows.iter()
-        .map(|r| Sample {
-            t_s: r.time_s,
-            torque_nm: r.torque_nm,
-            speed_rad_s: rpm_to_rad_s(r.motor_speed_rpm),
-        })
-        .collect()
-}
-
-fn traction_samples(rows: &[TractionTraceRow]) -> Vec<Sample> {
-    rows.iter()
-        .map(|r| Sample {
-            t_s: r.time_s,
-            torque_nm: r.torque_nm,
-            speed_rad_s: rpm_to_rad_s(r.motor_speed_rpm),
-        })
-        .collect()
 }
 
 /// Every figure of the run, in report order (the Pareto figure first, if any).
@@ -208,13 +188,13 @@ pub fn figures(
             let drive = o.spec.drive().as_str();
             let (samples, window) = match o.spec {
                 DesignSpec::Traction { ratio, .. } => (
-                    traction_rows(study, m, ratio).map(|r| traction_samples(&r)),
+                    traction_rows(study, m, ratio).map(|r| samples(&r)),
                     crate::sweep::evaluate::TRACTION_THERMAL_WINDOW_S,
                 ),
                 DesignSpec::Fan { .. } => (
                     fan_run(study, Some(m), Some(&o.spec))
                         .and_then(|r| r.trace)
-                        .map(|r| fan_samples(&r)),
+                        .map(|r| samples(&r)),
                     crate::sweep::evaluate::FAN_THERMAL_WINDOW_S,
                 ),
                 DesignSpec::Hydraulic { .. } => {

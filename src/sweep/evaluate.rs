@@ -43,9 +43,9 @@ use crate::simulate::{self, SimulateError};
 use crate::study::Study;
 use crate::thermal::{LoadSegment, ThermalCheck, ThermalModel, ThermalSettings};
 use crate::traction::{self, Gearbox};
-use crate::units::{j_to_kwh, m_s_to_kmh, rad_s_to_rpm, rad_to_grade_pct, rpm_to_rad_s, w_to_kw};
+use crate::units::{j_to_kwh, m_s_to_kmh, rad_s_to_rpm, rad_to_grade_pct, w_to_kw};
 
-use super::mission::{Sample, bin};
+use super::mission::{bin, samples};
 use super::space::{DesignSpace, DesignSpec, Drive};
 
 /// Largest speed error a closed loop may show after its start, % of the reference.
@@ -375,14 +375,7 @@ impl<'a> Context<'a> {
             let run = run_traction(&params, profile, &options)
                 .map_err(|e| SimulateError::from(e).to_string())?;
             let trace = run.trace.as_deref().unwrap_or(&[]);
-            let samples: Vec<Sample> = trace
-                .iter()
-                .map(|r| Sample {
-                    t_s: r.time_s,
-                    torque_nm: r.torque_nm,
-                    speed_rad_s: rpm_to_rad_s(r.motor_speed_rpm),
-                })
-                .collect();
+            let samples = samples(trace);
             let (tcheck, t) =
                 Self::thermal_check(thermal, &bin(&samples, TRACTION_THERMAL_WINDOW_S))?;
             let ref_kmh = trace
@@ -514,14 +507,7 @@ impl<'a> Context<'a> {
         ));
         let run = run.map_err(|e| SimulateError::from(e).to_string())?;
         let trace = run.trace.as_deref().unwrap_or(&[]);
-        let samples: Vec<Sample> = trace
-            .iter()
-            .map(|r| Sample {
-                t_s: r.time_s,
-                torque_nm: r.torque_nm,
-                speed_rad_s: rpm_to_rad_s(r.motor_speed_rpm),
-            })
-            .collect();
+        let samples = samples(trace);
         let (tcheck, t) = Self::thermal_check(thermal, &bin(&samples, FAN_THERMAL_WINDOW_S))?;
         out.checks.push(Check::at_least(
             "sim_rms_torque",

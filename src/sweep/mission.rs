@@ -19,6 +19,34 @@ pub struct Sample {
     pub speed_rad_s: f64,
 }
 
+impl From<&crate::sim::TractionTraceRow> for Sample {
+    fn from(r: &crate::sim::TractionTraceRow) -> Sample {
+        Sample {
+            t_s: r.time_s,
+            torque_nm: r.torque_nm,
+            speed_rad_s: crate::units::rpm_to_rad_s(r.motor_speed_rpm),
+        }
+    }
+}
+
+impl From<&crate::sim::FanTraceRow> for Sample {
+    fn from(r: &crate::sim::FanTraceRow) -> Sample {
+        Sample {
+            t_s: r.time_s,
+            torque_nm: r.torque_nm,
+            speed_rad_s: crate::units::rpm_to_rad_s(r.motor_speed_rpm),
+        }
+    }
+}
+
+/// The samples of a trace (traction or fan rows).
+pub fn samples<'a, R: 'a>(rows: &'a [R]) -> Vec<Sample>
+where
+    Sample: From<&'a R>,
+{
+    rows.iter().map(Sample::from).collect()
+}
+
 /// Integrals of one window.
 #[derive(Debug, Clone, Copy, Default)]
 struct Window {
