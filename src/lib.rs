@@ -20,6 +20,7 @@
 //! - [`sim`]: the time-domain simulation engine (integrators, controls, road profiles, loops);
 //! - [`reference`](mod@reference): the paper's sizing of each drive for a study;
 //! - [`sweep`]: the parallel design sweeps;
+//! - [`batch`]: shards of a study (Slurm, Kubernetes, AWS Batch) and their exact merge;
 //! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
 //! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts;
 //! - [`plots`]: SVG figures (Figs. 1–9 and the design plots); [`report`]: the HTML report page.
@@ -32,6 +33,7 @@
 #![warn(missing_docs)]
 #![deny(clippy::float_cmp)]
 
+pub mod batch;
 pub mod bound;
 pub mod catalog;
 pub mod check;

@@ -1,8 +1,12 @@
 //! Argument parsing (clap) and dispatch to the subcommands.
 
 mod catalog_cmd;
+mod common;
+mod merge_cmd;
 mod run_cmd;
+mod shard_cmd;
 mod simulate_cmd;
+mod slurm_cmd;
 
 use std::path::PathBuf;
 
@@ -31,6 +35,12 @@ pub struct Cli {
 enum Command {
     /// Run a study: size the three drives from the catalog and write the results.
     Run(run_cmd::RunArgs),
+    /// Evaluate one cost-balanced shard of a study's designs (`run --shard` is this).
+    Shard(shard_cmd::ShardArgs),
+    /// Merge a study's shards into the result of a single run (byte-identical files).
+    Merge(merge_cmd::MergeArgs),
+    /// Write (and optionally submit) the Slurm job-array scripts of a sharded study.
+    Slurm(slurm_cmd::SlurmArgs),
     /// Simulate one drive in closed loop and write its trace and summary.
     Simulate(simulate_cmd::SimulateArgs),
     /// Inspect a motor catalog.
@@ -72,6 +82,9 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
             jobs: None,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
+        Some(Command::Shard(args)) => shard_cmd::run(args),
+        Some(Command::Merge(args)) => merge_cmd::run(args),
+        Some(Command::Slurm(args)) => slurm_cmd::run(args),
         Some(Command::Simulate(args)) => simulate_cmd::run(args),
         Some(Command::Catalog(c)) => catalog_cmd::run(c),
     }

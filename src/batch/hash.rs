@@ -1,0 +1,45 @@
+//! FNV-1a 64-bit hashes of file bytes: an identity check (is this the same study, catalog and
+//! rows the shards were run with?), not a security measure: anyone can forge a collision.
+
+use std::path::Path;
+
+use super::BatchError;
+
+const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const PRIME: u64 = 0x0000_0100_0000_01b3;
+
+/// FNV-1a 64 of `bytes`.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes
+        .iter()
+        .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME))
+}
+
+/// `"fnv1a64:"` and the 16 hex digits of the hash of `bytes`.
+pub fn tag(bytes: &[u8]) -> String {
+    format!("fnv1a64:{:016x}", fnv1a64(bytes))
+}
+
+/// The tagged hash of the file at `path`.
+pub fn file(path: &Path) -> Result<String, BatchError> {
+    std::fs::read(path)
+        .map(|b| tag(&b))
+        .map_err(|e| BatchError::Input {
+            path: path.display().to_string(),
+            message: format!("cannot read: {e}"),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_vectors() {
+        // The reference values of the FNV specification.
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+        assert_eq!(tag(b"a"), "fnv1a64:af63dc4c8601ec8c");
+    }
+}

@@ -1,0 +1,198 @@
+//! `manifest.json` of a shard: what it was run from, which designs it holds, and its partial
+//! per-drive Pareto fronts.
+//!
+//! ```json
+//! {
+//!   "format": "motorsizer-shard/1",
+//!   "tool_version": "0.1.0",
+//!   "study_name": "small",
+//!   "study": { "path": "tests/data/studies/small.toml", "hash": "fnv1a64:…" },
+//!   "catalog": { "path": "tests/data/studies/../../../catalogs/motors.csv", "hash": "fnv1a64:…" },
+//!   "shard": { "index": 1, "count": 4 },
+//!   "range": { "start": 6, "end": 9 },
+//!   "designs": 3,
+//!   "total_designs": 19,
+//!   "cost": { "model": { "traction": 1200, "fan_periods": 3, "hydraulic": 1 }, "shard": 3600, "total": 14403 },
+//!   "designs_csv": { "path": "designs.csv", "hash": "fnv1a64:…" },
+//!   "counts": { "traction": { "designs": 3, "feasible": 2, "numerical": 0 }, … },
+//!   "fronts": { "traction": [ { "design_id": 7, "set_mass_kg": 41.2, "energy_dc_kwh": 9.8 } ], … }
+//! }
+//! ```
+//!
+//! Paths are as the shard was given them (the study) or as the study resolves them (the
+//! catalog); the hashes ([`hash`](super::hash)) are what the merge compares. The fronts are
+//! those of the shard's feasible designs (mass = the drive's set mass, energy = DC energy per
+//! shift); the merge recomputes every front from the rows and checks these against it.
+
+use serde::{Deserialize, Serialize};
+
+use crate::sweep::{Drive, SweepResult};
+
+use super::plan::CostModel;
+
+/// The manifest format tag.
+pub const FORMAT: &str = "motorsizer-shard/1";
+/// The manifest's file name in a shard folder.
+pub const FILE: &str = "manifest.json";
+
+/// A file and the hash of its bytes.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileRef {
+    /// Path.
+    pub path: String,
+    /// `fnv1a64:` and 16 hex digits.
+    pub hash: String,
+}
+
+/// Index and count of a shard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardRef {
+    /// 0-based index.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+/// A half-open range of design ids.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct IdRange {
+    /// First id.
+    pub start: usize,
+    /// One past the last id.
+    pub end: usize,
+}
+
+/// The cost of a shard under the study's cost model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Cost {
+    /// The weights.
+    pub model: CostModel,
+    /// This shard's summed weight.
+    pub shard: u64,
+    /// The study's summed weight.
+    pub total: u64,
+}
+
+/// Counts of one drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Counts {
+    /// Designs evaluated.
+    pub designs: usize,
+    /// Designs feasible.
+    pub feasible: usize,
+    /// Designs that failed numerically.
+    pub numerical: usize,
+}
+
+/// Counts per drive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct DriveCountsByDrive {
+    /// Traction.
+    pub traction: Counts,
+    /// Fan.
+    pub fan: Counts,
+    /// Hydraulic.
+    pub hydraulic: Counts,
+}
+
+/// A member of a per-drive front.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FrontPoint {
+    /// Design id.
+    pub design_id: usize,
+    /// The drive's set mass, kg.
+    pub set_mass_kg: f64,
+    /// DC energy per shift, kWh.
+    pub energy_dc_kwh: f64,
+}
+
+/// The per-drive fronts.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Fronts {
+    /// Traction.
+    pub traction: Vec<FrontPoint>,
+    /// Fan.
+    pub fan: Vec<FrontPoint>,
+    /// Hydraulic.
+    pub hydraulic: Vec<FrontPoint>,
+}
+
+impl Fronts {
+    /// The front of `drive`.
+    pub fn get(&self, drive: Drive) -> &[FrontPoint] {
+        match drive {
+            Drive::Traction => &self.traction,
+            Drive::Fan => &self.fan,
+            Drive::Hydraulic => &self.hydraulic,
+        }
+    }
+
+    /// The fronts of a sweep.
+    pub fn of(s: &SweepResult) -> Fronts {
+        let f = |d: Drive| {
+            s.front(d)
+                .iter()
+                .map(|(p, _)| FrontPoint {
+                    design_id: p.key,
+                    set_mass_kg: p.a,
+                    energy_dc_kwh: p.b,
+                })
+                .collect()
+        };
+        Fronts {
+            traction: f(Drive::Traction),
+            fan: f(Drive::Fan),
+            hydraulic: f(Drive::Hydraulic),
+        }
+    }
+}
+
+impl DriveCountsByDrive {
+    /// The counts of a sweep.
+    pub fn of(s: &SweepResult) -> DriveCountsByDrive {
+        let c = |d: Drive| {
+            let x = s.counts(d);
+            Counts {
+                designs: x.designs,
+                feasible: x.feasible,
+                numerical: x.numerical,
+            }
+        };
+        DriveCountsByDrive {
+            traction: c(Drive::Traction),
+            fan: c(Drive::Fan),
+            hydraulic: c(Drive::Hydraulic),
+        }
+    }
+}
+
+/// A shard's manifest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The motorsizer version that ran the shard.
+    pub tool_version: String,
+    /// The study's name.
+    pub study_name: String,
+    /// The study file as given to `shard`.
+    pub study: FileRef,
+    /// The catalog file as the study resolves it.
+    pub catalog: FileRef,
+    /// Which shard.
+    pub shard: ShardRef,
+    /// Its design ids.
+    pub range: IdRange,
+    /// Number of designs in the shard (`range.end - range.start`).
+    pub designs: usize,
+    /// Number of designs in the study.
+    pub total_designs: usize,
+    /// Expected cost.
+    pub cost: Cost,
+    /// The shard's rows (path relative to the shard folder).
+    pub designs_csv: FileRef,
+    /// Counts per drive.
+    pub counts: DriveCountsByDrive,
+    /// Per-drive Pareto fronts of the shard's designs.
+    pub fronts: Fronts,
+}

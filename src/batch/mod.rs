@@ -1,0 +1,405 @@
+//! Batch studies beyond one machine: a study cut into shards that run anywhere (a Slurm job
+//! array, a Kubernetes Indexed Job, an AWS Batch array job), merged into one result that is
+//! byte-identical to a single `motorsizer run`.
+//!
+//! - [`plan`]: the cost model and the contiguous, cost-balanced id ranges;
+//! - [`shard_id`]: `--shard I/N` or `auto` from the scheduler's environment;
+//! - [`manifest`]: each shard's `manifest.json`;
+//! - [`hash`]: FNV-1a 64 of file bytes (an identity check, not security);
+//! - [`run_shard`] evaluates one shard; [`merge`] checks the shards and assembles the result.
+//!
+//! **Determinism contract.** A design's outcome depends only on the study, the catalog, the
+//! tool version and the design id (never on the thread, the shard or the machine), and floats
+//! go through `designs.csv` in shortest round-trip form, so they read back bit-identically. The
+//! ranges tile `0..len` in id order, so the merged rows are the rows of a single run in the
+//! same order, and [`SweepResult::add`] sees the same outcomes in the same order: counts,
+//! fronts, the refinement's starting points and everything `run::finish` computes are the
+//! same. The merge refuses shards whose study, catalog or tool version differ.
+//!
+//! **Fronts merge associatively.** For per-drive Pareto fronts, `front(A ∪ B) =
+//! front(front(A) ∪ front(B))` in any grouping and order (a point dominated within its shard
+//! is dominated in the union; a point on the union's front is on its own shard's front).
+//! The merge recomputes every front from the rows, and checks that the union of the
+//! manifests' fronts reduces to the same front.
+
+pub mod hash;
+pub mod manifest;
+pub mod plan;
+pub mod shard_id;
+
+use std::path::{Path, PathBuf};
+
+use crate::catalog::Catalog;
+use crate::optim::pareto::{Point, front};
+use crate::output::{self, OutputError, designs_csv};
+use crate::reference::SizingError;
+use crate::run::RunResult;
+use crate::study::Study;
+use crate::sweep::{self, Context, Drive, Progress, SweepResult};
+
+use manifest::{Cost, DriveCountsByDrive, FileRef, Fronts, IdRange, Manifest, ShardRef};
+use plan::CostModel;
+pub use shard_id::ShardId;
+
+/// What can stop a shard or a merge.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// A file that should be there is missing or unreadable or wrong (bad input).
+    #[error("{path}: {message}")]
+    Input {
+        /// The file or folder.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The shards do not make up the study (bad input): every problem found.
+    #[error("the shards do not make up the study:\n{}", .0.iter().map(|p| format!("  {p}")).collect::<Vec<_>>().join("\n"))]
+    Shards(Vec<String>),
+    /// The study could not be run.
+    #[error(transparent)]
+    Sizing(#[from] SizingError),
+    /// An output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+impl BatchError {
+    /// Whether this is bad input (exit code 2) rather than another failure (1).
+    pub fn is_bad_input(&self) -> bool {
+        match self {
+            BatchError::Input { .. } | BatchError::Shards(_) => true,
+            BatchError::Sizing(SizingError::Physics { .. })
+            | BatchError::Sizing(SizingError::Simulation { .. }) => false,
+            BatchError::Sizing(_) => true,
+            BatchError::Output(_) => false,
+        }
+    }
+}
+
+/// The cost model, the weights and the ranges of `count` shards of a context's study.
+pub fn plan(ctx: &Context<'_>, count: usize) -> Result<(CostModel, Vec<u64>, Vec<std::ops::Range<usize>>), BatchError> {
+    let model = CostModel::new(ctx.study)?;
+    let weights = model.weights(&ctx.space);
+    let ranges = plan::balanced_ranges(&weights, count);
+    Ok((model, weights, ranges))
+}
+
+fn read_manifest(path: &Path) -> Result<Manifest, BatchError> {
+    let bytes = std::fs::read(path).map_err(|e| BatchError::Input {
+        path: path.display().to_string(),
+        message: format!("cannot read: {e} (an unfinished, failed or missing shard?)"),
+    })?;
+    serde_json::from_slice(&bytes).map_err(|e| BatchError::Input {
+        path: path.display().to_string(),
+        message: format!("not a motorsizer shard manifest: {e}"),
+    })
+}
+
+/// Evaluates shard `id` of the study at `study_path` (loaded as `study`, with `catalog`) into
+/// `out`: `out/designs.csv` (the rows of its range, as `run` writes them) and, last,
+/// `out/manifest.json`. A stale manifest is removed first, so a shard killed mid-run leaves
+/// no manifest. Runs on the current rayon pool.
+pub fn run_shard(
+    study_path: &Path,
+    study: &Study,
+    catalog: &Catalog,
+    id: ShardId,
+    out: &Path,
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Manifest, BatchError> {
+    let study_hash = hash::file(study_path)?;
+    let catalog_hash = hash::file(&study.catalog_path)?;
+    let ctx = Context::new(study, catalog)?;
+    let (model, weights, ranges) = plan(&ctx, id.count)?;
+    let range = ranges[id.index].clone();
+    let manifest_path = out.join(manifest::FILE);
+    match std::fs::remove_file(&manifest_path) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(source) => {
+            return Err(OutputError::Io {
+                path: manifest_path.display().to_string(),
+                source,
+            }
+            .into());
+        }
+    }
+    let designs_path = out.join("designs.csv");
+    let mut writer = designs_csv::DesignsWriter::create(&designs_path)?;
+    let result = sweep::run_sweep(
+        &ctx,
+        range.clone(),
+        SweepResult::default(),
+        &mut |o| writer.write(o),
+        on_progress,
+    )?;
+    writer.finish()?;
+    let m = Manifest {
+        format: manifest::FORMAT.into(),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        study_name: study.name.clone(),
+        study: FileRef {
+            path: study_path.display().to_string(),
+            hash: study_hash,
+        },
+        catalog: FileRef {
+            path: study.catalog_path.display().to_string(),
+            hash: catalog_hash,
+        },
+        shard: ShardRef {
+            index: id.index,
+            count: id.count,
+        },
+        range: IdRange {
+            start: range.start,
+            end: range.end,
+        },
+        designs: range.len(),
+        total_designs: ctx.space.len(),
+        cost: Cost {
+            model,
+            shard: plan::cost(&weights, &range),
+            total: weights.iter().sum(),
+        },
+        designs_csv: FileRef {
+            path: "designs.csv".into(),
+            hash: hash::file(&designs_path)?,
+        },
+        counts: DriveCountsByDrive::of(&result),
+        fronts: Fronts::of(&result),
+    };
+    output::write_json(&manifest_path, &m)?;
+    Ok(m)
+}
+
+/// The shards' manifests, checked against each other and against the study: all present,
+/// one per index, same study, catalog, tool version and count, ranges tiling `0..len`.
+/// Returns them in index order with their folders; every problem found is reported at once.
+pub fn check_shards(
+    dirs: &[PathBuf],
+    study_path: &Path,
+    study: &Study,
+    space_len: usize,
+) -> Result<Vec<(PathBuf, Manifest)>, BatchError> {
+    let study_hash = hash::file(study_path)?;
+    let catalog_hash = hash::file(&study.catalog_path)?;
+    let version = env!("CARGO_PKG_VERSION");
+    let mut problems = Vec::new();
+    let mut found: Vec<(PathBuf, Manifest)> = Vec::new();
+    for d in dirs {
+        let shown = d.display();
+        match read_manifest(&d.join(manifest::FILE)) {
+            Err(e) => problems.push(e.to_string()),
+            Ok(m) if m.format != manifest::FORMAT => problems.push(format!(
+                "{shown}: manifest format {:?}, expected {:?}",
+                m.format,
+                manifest::FORMAT
+            )),
+            Ok(m) => {
+                let mut ok = true;
+                if m.study.hash != study_hash {
+                    ok = false;
+                    problems.push(format!(
+                        "{shown}: a shard of another study: {} ({}, study {:?}), not {} ({})",
+                        m.study.path,
+                        m.study.hash,
+                        m.study_name,
+                        study_path.display(),
+                        study_hash
+                    ));
+                }
+                if m.catalog.hash != catalog_hash {
+                    ok = false;
+                    problems.push(format!(
+                        "{shown}: run with another catalog: {} ({}), not {} ({})",
+                        m.catalog.path,
+                        m.catalog.hash,
+                        study.catalog_path.display(),
+                        catalog_hash
+                    ));
+                }
+                if m.tool_version != version {
+                    ok = false;
+                    problems.push(format!(
+                        "{shown}: run by motorsizer {}, this is {version}",
+                        m.tool_version
+                    ));
+                }
+                if ok {
+                    found.push((d.clone(), m));
+                }
+            }
+        }
+    }
+    let count = found.first().map(|(_, m)| m.shard.count);
+    if let Some(n) = count {
+        found.retain(|(d, m)| {
+            let same = m.shard.count == n && m.shard.index < n && m.total_designs == space_len;
+            if !same {
+                problems.push(format!(
+                    "{}: shard {}/{} of a space of {} designs, but the first shard given is \
+                     of {n} shards and {} has {space_len} designs",
+                    d.display(),
+                    m.shard.index,
+                    m.shard.count,
+                    m.total_designs,
+                    study_path.display()
+                ));
+            }
+            same
+        });
+        found.sort_by_key(|(_, m)| m.shard.index);
+        for w in found.windows(2) {
+            if w[0].1.shard.index == w[1].1.shard.index {
+                problems.push(format!(
+                    "shard {}/{n} is given twice: {} and {}",
+                    w[0].1.shard.index,
+                    w[0].0.display(),
+                    w[1].0.display()
+                ));
+            }
+        }
+        found.dedup_by_key(|(_, m)| m.shard.index);
+        let have: Vec<usize> = found.iter().map(|(_, m)| m.shard.index).collect();
+        for k in (0..n).filter(|k| !have.contains(k)) {
+            problems.push(format!(
+                "shard {k}/{n} is missing: none of the given folders holds its manifest (rerun it: \
+                 motorsizer shard {} --shard {k}/{n} --out DIR)",
+                study_path.display()
+            ));
+        }
+        if problems.is_empty() {
+            let mut next = 0;
+            for (d, m) in &found {
+                if m.range.start != next || m.range.end < m.range.start || m.designs != m.range.end - m.range.start {
+                    problems.push(format!(
+                        "{}: range {}..{} does not continue at {next}",
+                        d.display(),
+                        m.range.start,
+                        m.range.end
+                    ));
+                }
+                next = m.range.end;
+            }
+            if next != space_len {
+                problems.push(format!(
+                    "the ranges end at {next}, the study has {space_len} designs"
+                ));
+            }
+        }
+    } else if problems.is_empty() {
+        problems.push("no shard folders given".into());
+    }
+    if problems.is_empty() {
+        Ok(found)
+    } else {
+        Err(BatchError::Shards(problems))
+    }
+}
+
+fn points(f: &[manifest::FrontPoint]) -> Vec<Point<usize>> {
+    f.iter()
+        .map(|p| Point {
+            a: p.set_mass_kg,
+            b: p.energy_dc_kwh,
+            key: p.design_id,
+        })
+        .collect()
+}
+
+fn same_front(x: &[Point<usize>], y: &[Point<usize>]) -> bool {
+    x.len() == y.len()
+        && x.iter().zip(y).all(|(p, q)| {
+            p.key == q.key
+                && (p.a + 0.0).to_bits() == (q.a + 0.0).to_bits()
+                && (p.b + 0.0).to_bits() == (q.b + 0.0).to_bits()
+        })
+}
+
+/// Merges the shards in `dirs` of the study at `study_path` into `out`: checks them
+/// ([`check_shards`]), streams their rows in id order into `out/designs.csv`, recomputes the
+/// fronts and counts from the rows (and checks each shard's manifest against its rows, and
+/// the union of the manifests' fronts against the merged fronts), runs [`crate::run::finish`]
+/// and writes `pareto.csv`, `best.csv` and `summary.json` ([`output::write_run`]).
+/// Returns the result, the summary and the files written.
+pub fn merge(
+    dirs: &[PathBuf],
+    study_path: &Path,
+    study: &Study,
+    catalog: &Catalog,
+    out: &Path,
+) -> Result<(RunResult, output::summary::Summary, Vec<PathBuf>), BatchError> {
+    let ctx = Context::new(study, catalog)?;
+    let shards = check_shards(dirs, study_path, study, ctx.space.len())?;
+    let mut writer = designs_csv::DesignsWriter::create(&out.join("designs.csv"))?;
+    let mut sweep_result = SweepResult::default();
+    let mut union: [Vec<Point<usize>>; 3] = Default::default();
+    for (dir, m) in &shards {
+        let csv = dir.join(&m.designs_csv.path);
+        let h = hash::file(&csv)?;
+        if h != m.designs_csv.hash {
+            return Err(BatchError::Input {
+                path: csv.display().to_string(),
+                message: format!(
+                    "hash {h}, the manifest says {}: changed or truncated since the shard finished",
+                    m.designs_csv.hash
+                ),
+            });
+        }
+        let rows = designs_csv::read_outcomes(
+            &csv,
+            &ctx.space,
+            catalog,
+            study.sweep.required_seed_fraction,
+        )
+        .map_err(|e| BatchError::Input {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let first = rows.first().map(|o| o.id);
+        if rows.len() != m.designs || (m.designs > 0 && first != Some(m.range.start)) {
+            return Err(BatchError::Input {
+                path: csv.display().to_string(),
+                message: format!(
+                    "{} rows from id {:?}, the manifest says {} from {}",
+                    rows.len(),
+                    first,
+                    m.designs,
+                    m.range.start
+                ),
+            });
+        }
+        let mut own = SweepResult::default();
+        for o in &rows {
+            writer.write(o)?;
+            sweep_result.add(o);
+            own.add(o);
+        }
+        if DriveCountsByDrive::of(&own) != m.counts || Fronts::of(&own) != m.fronts {
+            return Err(BatchError::Input {
+                path: dir.join(manifest::FILE).display().to_string(),
+                message: "its counts or fronts disagree with its designs.csv".into(),
+            });
+        }
+        for (k, d) in Drive::ALL.iter().enumerate() {
+            union[k].extend(points(m.fronts.get(*d)));
+        }
+    }
+    writer.finish()?;
+    let merged = Fronts::of(&sweep_result);
+    for (k, d) in Drive::ALL.iter().enumerate() {
+        let from_manifests = front(std::mem::take(&mut union[k]));
+        if !same_front(&from_manifests, &points(merged.get(*d))) {
+            return Err(BatchError::Input {
+                path: out.display().to_string(),
+                message: format!(
+                    "the {} front of the shards' manifests differs from the front of their rows",
+                    d.as_str()
+                ),
+            });
+        }
+    }
+    let result = crate::run::finish(&ctx, sweep_result)?;
+    let (summary, written) = output::write_run(out, study, &result)?;
+    Ok((result, summary, written))
+}

@@ -1,0 +1,182 @@
+//! How a study's designs are cut into shards: contiguous id ranges of about equal expected
+//! cost.
+//!
+//! **Cost model.** The cost of a design is the simulated time it needs, in whole seconds
+//! (an integer, so the plan is exact and the same on every machine):
+//!
+//! - traction: `road_profiles × ⌈mission_s⌉` (one closed-loop mission per road profile; for a
+//!   profile CSV, its length);
+//! - fan: `fan_periods × ⌈period_s⌉` of the design's damper period (the start-up, about 10 s,
+//!   is left out);
+//! - hydraulic: 1 (piecewise-constant profiles, no time stepping: almost free).
+//!
+//! Every weight is at least 1. The model counts simulated seconds as equally expensive in
+//! both loops and ignores the static checks and the thermal steady state; it only has to rank
+//! the drives right, since traction missions dominate real studies by orders of magnitude.
+//!
+//! **Ranges.** With the prefix sums `P(j)` of the weights and the total `W`, the boundary `k`
+//! (of `n − 1`) is the id `j` whose `P(j)` is nearest to `k·W/n` (ties to the smaller `j`),
+//! computed in integers. So the ranges tile `0..len` in order, and every shard's cost is within
+//! one design's weight of `W/n`. Contiguous ranges keep the merge a concatenation of the
+//! shards' `designs.csv` rows.
+
+use std::ops::Range;
+
+use super::BatchError;
+use crate::study::{RoadSource, Study};
+use crate::sweep::{DesignSpace, DesignSpec};
+
+/// The weights of the cost model for one study.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct CostModel {
+    /// Road profiles × whole seconds of one mission.
+    pub traction: u64,
+    /// Damper periods after the start-up (times the design's period in whole seconds).
+    pub fan_periods: u64,
+    /// Cost of a hydraulic design.
+    pub hydraulic: u64,
+}
+
+fn whole_seconds(s: f64) -> u64 {
+    // Study values are validated finite and positive; the cast saturates anyway.
+    (s.ceil() as u64).max(1)
+}
+
+impl CostModel {
+    /// The model of `study` (reads a road profile CSV for its length).
+    pub fn new(study: &Study) -> Result<CostModel, BatchError> {
+        let mission_s = match &study.simulation.road {
+            RoadSource::Random(s) => s.mission_s,
+            RoadSource::Csv(path) => crate::sim::RoadProfile::from_csv_path(path)
+                .map_err(|e| BatchError::Input {
+                    path: path.display().to_string(),
+                    message: e.to_string(),
+                })?
+                .end_s(),
+        };
+        Ok(CostModel {
+            traction: u64::from(study.sweep.road_profiles.max(1)) * whole_seconds(mission_s),
+            fan_periods: u64::from(study.simulation.fan_periods.max(1)),
+            hydraulic: 1,
+        })
+    }
+
+    /// The weight of one design.
+    pub fn weight(&self, spec: &DesignSpec) -> u64 {
+        match *spec {
+            DesignSpec::Traction { .. } => self.traction.max(1),
+            DesignSpec::Fan { period_s, .. } => {
+                self.fan_periods.saturating_mul(whole_seconds(period_s))
+            }
+            DesignSpec::Hydraulic { .. } => self.hydraulic.max(1),
+        }
+    }
+
+    /// The weight of every design of `space`, in id order.
+    pub fn weights(&self, space: &DesignSpace) -> Vec<u64> {
+        (0..space.len())
+            .map(|id| space.get(id).map_or(1, |s| self.weight(&s)))
+            .collect()
+    }
+}
+
+/// `n` contiguous ranges tiling `0..weights.len()` whose summed weights are as equal as the
+/// nearest-prefix rule of the [module](self) makes them. Some ranges are empty when
+/// `n > weights.len()`. `n` must be at least 1.
+pub fn balanced_ranges(weights: &[u64], n: usize) -> Vec<Range<usize>> {
+    let n = n.max(1);
+    let mut prefix = Vec::with_capacity(weights.len() + 1);
+    let mut s: u128 = 0;
+    prefix.push(0u128);
+    for &w in weights {
+        s += u128::from(w);
+        prefix.push(s);
+    }
+    let total = s;
+    let nn = n as u128;
+    let mut bounds = vec![0usize];
+    for k in 1..n {
+        let target = k as u128 * total; // compare n·P(j) with k·W
+        let lo = *bounds.last().expect("starts with 0");
+        // First j ≥ lo with n·P(j) ≥ target, then the nearer of it and j − 1.
+        let j = lo + prefix[lo..].partition_point(|&p| p * nn < target);
+        let j = j.min(weights.len());
+        let above = (prefix[j] * nn).saturating_sub(target);
+        let pick = if j > lo && target - prefix[j - 1] * nn <= above {
+            j - 1
+        } else {
+            j
+        };
+        bounds.push(pick.max(lo));
+    }
+    bounds.push(weights.len());
+    bounds.windows(2).map(|b| b[0]..b[1]).collect()
+}
+
+/// `n` contiguous ranges of (almost) equal design counts: the naive plan, for comparison.
+pub fn equal_count_ranges(len: usize, n: usize) -> Vec<Range<usize>> {
+    let n = n.max(1);
+    (0..n).map(|k| k * len / n..(k + 1) * len / n).collect()
+}
+
+/// The summed weight of `range`.
+pub fn cost(weights: &[u64], range: &Range<usize>) -> u64 {
+    weights[range.clone()].iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn tiles(r: &[Range<usize>], len: usize) -> bool {
+        r.first().is_some_and(|f| f.start == 0)
+            && r.last().is_some_and(|l| l.end == len)
+            && r.windows(2).all(|w| w[0].end == w[1].start)
+            && r.iter().all(|x| x.start <= x.end)
+    }
+
+    #[test]
+    fn traction_heavy_space_is_balanced_by_cost_not_count() {
+        // 12 traction designs of 1200 s, 8 fan designs of 230 s, 3 hydraulic designs.
+        let mut w = vec![1200u64; 12];
+        w.extend([230u64; 8]);
+        w.extend([1u64; 3]);
+        let n = 4;
+        let b = balanced_ranges(&w, n);
+        let e = equal_count_ranges(w.len(), n);
+        assert!(tiles(&b, w.len()) && tiles(&e, w.len()));
+        let worst = |r: &[Range<usize>]| r.iter().map(|x| cost(&w, x)).max().unwrap();
+        let ideal = w.iter().sum::<u64>().div_ceil(n as u64);
+        assert!(worst(&b) < worst(&e), "{b:?} vs {e:?}");
+        assert!(worst(&b) <= ideal + 1200, "{}", worst(&b));
+    }
+
+    #[test]
+    fn more_shards_than_designs_gives_empty_ranges() {
+        let r = balanced_ranges(&[5, 5], 4);
+        assert!(tiles(&r, 2));
+        assert_eq!(r.iter().map(|x| x.len()).sum::<usize>(), 2);
+        assert_eq!(balanced_ranges(&[], 3), vec![0..0, 0..0, 0..0]);
+        assert_eq!(balanced_ranges(&[1, 2, 3], 1), vec![0..3]);
+    }
+
+    proptest! {
+        #[test]
+        fn ranges_tile_and_each_is_within_one_weight_of_the_mean(
+            w in proptest::collection::vec(1u64..5000, 0..200),
+            n in 1usize..40,
+        ) {
+            let r = balanced_ranges(&w, n);
+            prop_assert_eq!(r.len(), n);
+            prop_assert!(tiles(&r, w.len()));
+            let total: u64 = w.iter().sum();
+            let max_w = w.iter().copied().max().unwrap_or(0) as f64;
+            let mean = total as f64 / n as f64;
+            for x in &r {
+                prop_assert!((cost(&w, x) as f64 - mean).abs() <= max_w + 1e-9,
+                    "{:?} cost {} mean {}", x, cost(&w, x), mean);
+            }
+        }
+    }
+}

@@ -1,0 +1,53 @@
+//! Helpers of the batch subcommands (`shard`, `merge`, `slurm`): loading the inputs, the
+//! worker pool, the progress bar and the exit code of a batch error.
+
+use std::path::Path;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use motorsizer::batch::BatchError;
+use motorsizer::catalog::Catalog;
+use motorsizer::study::Study;
+
+use super::Failure;
+
+/// The study at `path` and its catalog; catalog warnings go to standard error.
+pub fn load(path: &Path) -> Result<(Study, Catalog), Failure> {
+    let study = Study::load(path).map_err(Failure::bad_input)?;
+    let catalog = Catalog::load(&study.catalog_path).map_err(Failure::bad_input)?;
+    for w in catalog.warnings() {
+        eprintln!("warning: {w}");
+    }
+    Ok((study, catalog))
+}
+
+/// A rayon pool of `jobs` threads (default: all cores).
+pub fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
+    if jobs == Some(0) {
+        return Err(Failure::bad_input("--jobs 0: expected at least 1 thread"));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(Failure::other)
+}
+
+/// The designs progress bar (hidden when standard error is not a terminal).
+pub fn progress_bar() -> Result<ProgressBar, Failure> {
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} {bar:40} {pos}/{len} designs  {per_sec}  eta {eta}  {msg}",
+        )
+        .map_err(Failure::other)?,
+    );
+    Ok(bar)
+}
+
+/// A batch error as a failure: exit 2 for bad input, 1 otherwise.
+pub fn batch_failure(e: BatchError) -> Failure {
+    if e.is_bad_input() {
+        Failure::bad_input(e)
+    } else {
+        Failure::other(e)
+    }
+}
