@@ -77,7 +77,10 @@ impl BatchError {
 }
 
 /// The cost model, the weights and the ranges of `count` shards of a context's study.
-pub fn plan(ctx: &Context<'_>, count: usize) -> Result<(CostModel, Vec<u64>, Vec<std::ops::Range<usize>>), BatchError> {
+pub fn plan(
+    ctx: &Context<'_>,
+    count: usize,
+) -> Result<(CostModel, Vec<u64>, Vec<std::ops::Range<usize>>), BatchError> {
     let model = CostModel::new(ctx.study)?;
     let weights = model.weights(&ctx.space);
     let ranges = plan::balanced_ranges(&weights, count);
@@ -271,7 +274,10 @@ pub fn check_shards(
         if problems.is_empty() {
             let mut next = 0;
             for (d, m) in &found {
-                if m.range.start != next || m.range.end < m.range.start || m.designs != m.range.end - m.range.start {
+                if m.range.start != next
+                    || m.range.end < m.range.start
+                    || m.designs != m.range.end - m.range.start
+                {
                     problems.push(format!(
                         "{}: range {}..{} does not continue at {next}",
                         d.display(),

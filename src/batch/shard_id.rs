@@ -79,12 +79,18 @@ pub fn resolve(
     for (index_var, count_var) in [
         ("SLURM_ARRAY_TASK_ID", Some("SLURM_ARRAY_TASK_COUNT")),
         ("JOB_COMPLETION_INDEX", None),
-        ("AWS_BATCH_JOB_ARRAY_INDEX", Some("AWS_BATCH_JOB_ARRAY_SIZE")),
+        (
+            "AWS_BATCH_JOB_ARRAY_INDEX",
+            Some("AWS_BATCH_JOB_ARRAY_SIZE"),
+        ),
     ] {
         let Some(iv) = get(index_var) else { continue };
         let index = number(index_var, &iv)?;
         let (n, from) = match (count, count_var.and_then(|c| get(c).map(|v| (c, v)))) {
-            (Some(c), _) => (c, format!("--shard auto ({index_var}={index}, --shard-count {c})")),
+            (Some(c), _) => (
+                c,
+                format!("--shard auto ({index_var}={index}, --shard-count {c})"),
+            ),
             (None, Some((cv, v))) => (
                 number(cv, &v)?,
                 format!("--shard auto ({index_var}={index}, {cv}={v})"),
@@ -111,34 +117,94 @@ mod tests {
     use super::*;
 
     fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
-        move |k| vars.iter().find(|(n, _)| *n == k).map(|(_, v)| v.to_string())
+        move |k| {
+            vars.iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| v.to_string())
+        }
     }
 
     #[test]
     fn explicit_and_automatic_ids() {
         let none = env(&[]);
-        assert_eq!(resolve("2/4", None, &none), Ok(ShardId { index: 2, count: 4 }));
-        assert!(resolve("4/4", None, &none).unwrap_err().0.contains("not below"));
-        assert!(resolve("1/0", None, &none).unwrap_err().0.contains("count is 0"));
+        assert_eq!(
+            resolve("2/4", None, &none),
+            Ok(ShardId { index: 2, count: 4 })
+        );
+        assert!(
+            resolve("4/4", None, &none)
+                .unwrap_err()
+                .0
+                .contains("not below")
+        );
+        assert!(
+            resolve("1/0", None, &none)
+                .unwrap_err()
+                .0
+                .contains("count is 0")
+        );
         assert!(resolve("x/4", None, &none).unwrap_err().0.contains("\"x\""));
         assert!(resolve("3", None, &none).unwrap_err().0.contains("I/N"));
-        assert!(resolve("1/4", Some(3), &none).unwrap_err().0.contains("disagrees"));
-        assert!(resolve("auto", None, &none).unwrap_err().0.contains("none of"));
-        let slurm = env(&[("SLURM_ARRAY_TASK_ID", "3"), ("SLURM_ARRAY_TASK_COUNT", "4")]);
-        assert_eq!(resolve("auto", None, &slurm), Ok(ShardId { index: 3, count: 4 }));
+        assert!(
+            resolve("1/4", Some(3), &none)
+                .unwrap_err()
+                .0
+                .contains("disagrees")
+        );
+        assert!(
+            resolve("auto", None, &none)
+                .unwrap_err()
+                .0
+                .contains("none of")
+        );
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ]);
+        assert_eq!(
+            resolve("auto", None, &slurm),
+            Ok(ShardId { index: 3, count: 4 })
+        );
         // A shard resubmitted alone: Slurm says count 1, --shard-count says 4.
-        let alone = env(&[("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_COUNT", "1")]);
-        assert_eq!(resolve("auto", Some(4), &alone), Ok(ShardId { index: 2, count: 4 }));
-        assert!(resolve("auto", None, &alone).unwrap_err().0.contains("not below"));
+        let alone = env(&[
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "1"),
+        ]);
+        assert_eq!(
+            resolve("auto", Some(4), &alone),
+            Ok(ShardId { index: 2, count: 4 })
+        );
+        assert!(
+            resolve("auto", None, &alone)
+                .unwrap_err()
+                .0
+                .contains("not below")
+        );
         let k8s = env(&[("JOB_COMPLETION_INDEX", "1")]);
-        assert!(resolve("auto", None, &k8s).unwrap_err().0.contains("--shard-count"));
-        assert_eq!(resolve("auto", Some(2), &k8s), Ok(ShardId { index: 1, count: 2 }));
+        assert!(
+            resolve("auto", None, &k8s)
+                .unwrap_err()
+                .0
+                .contains("--shard-count")
+        );
+        assert_eq!(
+            resolve("auto", Some(2), &k8s),
+            Ok(ShardId { index: 1, count: 2 })
+        );
         let aws = env(&[
             ("AWS_BATCH_JOB_ARRAY_INDEX", "0"),
             ("AWS_BATCH_JOB_ARRAY_SIZE", "5"),
         ]);
-        assert_eq!(resolve("auto", None, &aws), Ok(ShardId { index: 0, count: 5 }));
+        assert_eq!(
+            resolve("auto", None, &aws),
+            Ok(ShardId { index: 0, count: 5 })
+        );
         let bad = env(&[("SLURM_ARRAY_TASK_ID", "-1")]);
-        assert!(resolve("auto", Some(4), &bad).unwrap_err().0.contains("SLURM_ARRAY_TASK_ID"));
+        assert!(
+            resolve("auto", Some(4), &bad)
+                .unwrap_err()
+                .0
+                .contains("SLURM_ARRAY_TASK_ID")
+        );
     }
 }

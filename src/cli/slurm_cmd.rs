@@ -41,10 +41,12 @@ fn q(s: &str) -> String {
 
 /// Refuses paths that `#SBATCH` lines cannot carry.
 fn plain(what: &str, p: &Path) -> Result<String, Failure> {
-    let s = p.to_str().ok_or_else(|| {
-        Failure::bad_input(format!("{what} {}: not UTF-8", p.display()))
-    })?;
-    if s.chars().any(|c| c.is_whitespace() || "'\"\\$`%".contains(c)) {
+    let s = p
+        .to_str()
+        .ok_or_else(|| Failure::bad_input(format!("{what} {}: not UTF-8", p.display())))?;
+    if s.chars()
+        .any(|c| c.is_whitespace() || "'\"\\$`%".contains(c))
+    {
         return Err(Failure::bad_input(format!(
             "{what} {s:?}: #SBATCH lines cannot carry spaces, quotes, `$`, `%` or `\\`; use \
              another folder"
@@ -69,10 +71,15 @@ pub fn run(args: SlurmArgs) -> Result<(), Failure> {
         return Err(Failure::bad_input("--shards 0: expected at least 1"));
     }
     if args.jobs_per_shard == 0 {
-        return Err(Failure::bad_input("--jobs-per-shard 0: expected at least 1"));
+        return Err(Failure::bad_input(
+            "--jobs-per-shard 0: expected at least 1",
+        ));
     }
     if let Some(p) = &args.partition
-        && (p.is_empty() || !p.chars().all(|c| c.is_ascii_alphanumeric() || "-_.,".contains(c)))
+        && (p.is_empty()
+            || !p
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.,".contains(c)))
     {
         return Err(Failure::bad_input(format!(
             "--partition {p:?}: expected a partition name (letters, digits, - _ . ,)"
@@ -82,8 +89,7 @@ pub fn run(args: SlurmArgs) -> Result<(), Failure> {
     let (study, catalog) = common::load(&args.study)?;
     let ctx = Context::new(&study, &catalog)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
-    let (_, weights, ranges) =
-        batch::plan(&ctx, args.shards).map_err(common::batch_failure)?;
+    let (_, weights, ranges) = batch::plan(&ctx, args.shards).map_err(common::batch_failure)?;
     let exe = std::env::current_exe()
         .and_then(std::fs::canonicalize)
         .map_err(|e| Failure::other(format!("the path of this executable: {e}")))?;
@@ -93,8 +99,8 @@ pub fn run(args: SlurmArgs) -> Result<(), Failure> {
     let dir = std::fs::canonicalize(&args.out)
         .map_err(|e| Failure::other(format!("{}: {e}", args.out.display())))?;
     let dir = plain("--out", &dir)?;
-    let cwd = std::env::current_dir()
-        .map_err(|e| Failure::other(format!("the current folder: {e}")))?;
+    let cwd =
+        std::env::current_dir().map_err(|e| Failure::other(format!("the current folder: {e}")))?;
     let cwd = plain("the current folder", &cwd)?;
     let study_arg = args
         .study
@@ -105,7 +111,13 @@ pub fn run(args: SlurmArgs) -> Result<(), Failure> {
     let name: String = study
         .name
         .chars()
-        .map(|ch| if ch.is_ascii_alphanumeric() || ch == '-' || ch == '_' { ch } else { '_' })
+        .map(|ch| {
+            if ch.is_ascii_alphanumeric() || ch == '-' || ch == '_' {
+                ch
+            } else {
+                '_'
+            }
+        })
         .collect();
     let partition = args
         .partition
