@@ -76,15 +76,27 @@ impl BatchError {
     }
 }
 
-/// The cost model, the weights and the ranges of `count` shards of a context's study.
-pub fn plan(
-    ctx: &Context<'_>,
-    count: usize,
-) -> Result<(CostModel, Vec<u64>, Vec<std::ops::Range<usize>>), BatchError> {
+/// The shard plan of a study.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The cost model.
+    pub model: CostModel,
+    /// The weight of every design, in id order.
+    pub weights: Vec<u64>,
+    /// The ranges of the shards, in index order.
+    pub ranges: Vec<std::ops::Range<usize>>,
+}
+
+/// The plan of `count` shards of a context's study.
+pub fn plan(ctx: &Context<'_>, count: usize) -> Result<Plan, BatchError> {
     let model = CostModel::new(ctx.study)?;
     let weights = model.weights(&ctx.space);
     let ranges = plan::balanced_ranges(&weights, count);
-    Ok((model, weights, ranges))
+    Ok(Plan {
+        model,
+        weights,
+        ranges,
+    })
 }
 
 fn read_manifest(path: &Path) -> Result<Manifest, BatchError> {
@@ -113,7 +125,11 @@ pub fn run_shard(
     let study_hash = hash::file(study_path)?;
     let catalog_hash = hash::file(&study.catalog_path)?;
     let ctx = Context::new(study, catalog)?;
-    let (model, weights, ranges) = plan(&ctx, id.count)?;
+    let Plan {
+        model,
+        weights,
+        ranges,
+    } = plan(&ctx, id.count)?;
     let range = ranges[id.index].clone();
     let manifest_path = out.join(manifest::FILE);
     match std::fs::remove_file(&manifest_path) {

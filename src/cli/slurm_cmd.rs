@@ -89,7 +89,9 @@ pub fn run(args: SlurmArgs) -> Result<(), Failure> {
     let (study, catalog) = common::load(&args.study)?;
     let ctx = Context::new(&study, &catalog)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", args.study.display())))?;
-    let (_, weights, ranges) = batch::plan(&ctx, args.shards).map_err(common::batch_failure)?;
+    let batch::Plan {
+        weights, ranges, ..
+    } = batch::plan(&ctx, args.shards).map_err(common::batch_failure)?;
     let exe = std::env::current_exe()
         .and_then(std::fs::canonicalize)
         .map_err(|e| Failure::other(format!("the path of this executable: {e}")))?;
