@@ -61,6 +61,7 @@ pub fn run<E: From<SizingError>>(
     sink: &mut dyn FnMut(&Outcome) -> Result<(), E>,
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<RunResult, E> {
+    check_inputs(study, catalog)?;
     let ctx = Context::new(study, catalog)?;
     let sweep_result = sweep::run_sweep(
         &ctx,
@@ -70,6 +71,15 @@ pub fn run<E: From<SizingError>>(
         on_progress,
     )?;
     Ok(finish(&ctx, sweep_result)?)
+}
+
+/// The study's references into the catalog that [`finish`] resolves, checked before a sweep
+/// so that a bad study fails before any design is evaluated or any row written.
+pub fn check_inputs(study: &Study, catalog: &Catalog) -> Result<(), SizingError> {
+    if let Some(id) = &study.traction.reference_motor {
+        motor_for(catalog, "traction.reference_motor", id, Role::Traction)?;
+    }
+    Ok(())
 }
 
 /// Everything after the sweep: the reference calculation, the drive sets, the refinement and

@@ -462,3 +462,25 @@ proptest! {
         prop_assert_eq!(&all, &swapped);
     }
 }
+
+#[test]
+fn shards_of_broken_studies_exit_2_and_write_nothing() {
+    let out = scratch("bad-studies");
+    let mut n = 0;
+    for e in std::fs::read_dir("tests/data/bad_studies").unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let o = motorsizer(&["shard", s(&p), "--shard", "0/2", "--out", s(&out)], &[]);
+        assert_eq!(o.status.code(), Some(2), "{}: {}", p.display(), text(&o));
+        assert!(!text(&o).contains("panicked"), "{}", text(&o));
+        assert!(
+            !out.exists(),
+            "{}: a refused shard writes nothing",
+            p.display()
+        );
+        n += 1;
+    }
+    assert!(n >= 20, "{n}");
+}

@@ -124,6 +124,7 @@ pub fn run_shard(
 ) -> Result<Manifest, BatchError> {
     let study_hash = hash::file(study_path)?;
     let catalog_hash = hash::file(&study.catalog_path)?;
+    crate::run::check_inputs(study, catalog)?;
     let ctx = Context::new(study, catalog)?;
     let Plan {
         model,
@@ -353,9 +354,7 @@ pub fn merge(
 ) -> Result<(RunResult, output::summary::Summary, Vec<PathBuf>), BatchError> {
     let ctx = Context::new(study, catalog)?;
     let shards = check_shards(dirs, study_path, study, ctx.space.len())?;
-    let mut writer = designs_csv::DesignsWriter::create(&out.join("designs.csv"))?;
-    let mut sweep_result = SweepResult::default();
-    let mut union: [Vec<Point<usize>>; 3] = Default::default();
+    // Every shard's rows are checked against its manifest before anything is written.
     for (dir, m) in &shards {
         let csv = dir.join(&m.designs_csv.path);
         let h = hash::file(&csv)?;
@@ -368,6 +367,12 @@ pub fn merge(
                 ),
             });
         }
+    }
+    let mut writer = designs_csv::DesignsWriter::create(&out.join("designs.csv"))?;
+    let mut sweep_result = SweepResult::default();
+    let mut union: [Vec<Point<usize>>; 3] = Default::default();
+    for (dir, m) in &shards {
+        let csv = dir.join(&m.designs_csv.path);
         let rows = designs_csv::read_outcomes(
             &csv,
             &ctx.space,
