@@ -6,15 +6,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-/// FNV-1a, 64 bit: an identity check of file contents (not a security hash).
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
+use crate::batch::hash::fnv1a64;
 
 /// The marker file's name inside an output folder.
 pub const MARKER: &str = "motorsizer-run.json";
@@ -47,18 +39,5 @@ impl RunMarker {
     pub fn read(dir: &Path) -> Option<RunMarker> {
         let bytes = std::fs::read(dir.join(MARKER)).ok()?;
         serde_json::from_slice(&bytes).ok()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fnv1a_reference_values() {
-        // Published FNV-1a 64 test vectors.
-        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
     }
 }

@@ -149,7 +149,8 @@ pub struct Context<'a> {
 
 impl<'a> Context<'a> {
     /// Builds the design space, the road profiles, the hydraulic profiles and every candidate
-    /// motor's thermal model.
+    /// motor's thermal model, after checking the study's motor names against the catalog (so
+    /// a bad study fails before any design is evaluated or any file written).
     pub fn new(study: &'a Study, catalog: &'a Catalog) -> Result<Context<'a>, SizingError> {
         let space = DesignSpace::new(study, catalog)?;
         if let Some(id) = &study.traction.reference_motor {
