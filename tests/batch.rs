@@ -484,3 +484,32 @@ fn shards_of_broken_studies_exit_2_and_write_nothing() {
     }
     assert!(n >= 20, "{n}");
 }
+
+/// `run --shard I/N` is the same as `shard --shard I/N`.
+#[test]
+fn run_with_shard_is_the_shard_command() {
+    let base = std::env::temp_dir().join(format!("motorsizer-runshard-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    for (cmd, dir) in [("run", "a"), ("shard", "b")] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_motorsizer"))
+            .args([
+                cmd,
+                "tests/data/studies/small.toml",
+                "--shard",
+                "1/3",
+                "--out",
+            ])
+            .arg(base.join(dir))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    for f in ["designs.csv", "manifest.json"] {
+        assert_eq!(
+            std::fs::read(base.join("a").join(f)).unwrap(),
+            std::fs::read(base.join("b").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -84,6 +84,8 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
             // Without arguments, a second run continues or reproduces the first one.
             resume: true,
             force: false,
+            shard: None,
+            shard_count: None,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
         Some(Command::Shard(args)) => shard_cmd::run(args),

@@ -33,6 +33,14 @@ pub struct RunArgs {
     /// Overwrite an output folder that holds results of another study (or of this one).
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+    /// Evaluate only shard I of N (`I/N`, or `auto` from the batch scheduler's environment)
+    /// and write the shard's designs.csv and manifest.json, as `motorsizer shard` does; merge
+    /// the shards with `motorsizer merge` (docs/cluster.md).
+    #[arg(long, conflicts_with_all = ["resume", "force"], requires = "out")]
+    pub shard: Option<String>,
+    /// The shard count for `--shard auto` where the scheduler does not set one.
+    #[arg(long, requires = "shard")]
+    pub shard_count: Option<usize>,
 }
 
 /// What can stop a run after its inputs were read.
@@ -52,6 +60,17 @@ fn opt(v: Option<f64>, prec: usize) -> String {
 }
 
 pub fn run(args: RunArgs) -> Result<(), Failure> {
+    if let Some(shard) = args.shard {
+        return super::shard_cmd::run(super::shard_cmd::ShardArgs {
+            study: args.study,
+            shard,
+            shard_count: args.shard_count,
+            out: args
+                .out
+                .ok_or_else(|| Failure::bad_input("--shard needs --out DIR"))?,
+            jobs: args.jobs,
+        });
+    }
     if args.jobs == Some(0) {
         return Err(Failure::bad_input("--jobs 0: expected at least 1 thread"));
     }

@@ -27,6 +27,8 @@
 //! A numerical failure of a simulation is a verdict (`binding_check = numerical` with the
 //! message), never a crash.
 
+use rayon::prelude::*;
+
 use crate::catalog::{Catalog, Motor};
 use crate::check::{self, Check};
 use crate::duty::Segment;
@@ -133,6 +135,17 @@ impl Outcome {
 }
 
 const STATIC_TRACTION_CHECKS: [&str; 3] = ["grade_cont", "grade_peak", "top_speed"];
+
+/// What one road profile gives a traction design.
+struct SeedResult {
+    checks: [Check; 3],
+    thermal: ThermalCheck,
+    rms_nm: f64,
+    peak_nm: f64,
+    shaft_j: f64,
+    dc_j: f64,
+    span_s: f64,
+}
 
 /// Everything shared by the evaluations of one study: computed once.
 pub struct Context<'a> {
@@ -372,57 +385,77 @@ impl<'a> Context<'a> {
         let mut worst: Option<[Check; 3]> = None;
         let (mut passed, mut shaft_sum, mut dc_sum, mut span_sum) = (0u32, 0.0, 0.0, 0.0);
         let mut worst_thermal: Option<ThermalCheck> = None;
-        for profile in &self.profiles {
-            let run = run_traction(&params, profile, &options)
-                .map_err(|e| SimulateError::from(e).to_string())?;
-            let trace = run.trace.as_deref().unwrap_or(&[]);
-            let samples = samples(trace);
-            let (tcheck, t) =
-                Self::thermal_check(thermal, &bin(&samples, TRACTION_THERMAL_WINDOW_S))?;
-            let ref_kmh = trace
-                .iter()
-                .map(|r| r.speed_ref_kmh.abs())
-                .fold(0.0, f64::max)
-                .max(1e-9);
-            let checks = [
-                Check::at_least(
-                    "sim_rms_torque",
-                    run.summary.rms_torque_nm,
-                    m.cont_torque_nm,
-                    "nm",
-                ),
-                Check::at_least(
-                    "speed_tracking",
-                    100.0 * m_s_to_kmh(run.summary.max_speed_error) / ref_kmh,
-                    SPEED_BAND_PCT,
-                    "pct",
-                ),
-                tcheck,
-            ];
-            if checks.iter().all(Check::passed) {
+        // The road profiles are simulated in parallel (the refinement and the reference design
+        // evaluate one design at a time); the per-seed results are combined in seed order, so
+        // the outcome is the same for any thread count.
+        let per_seed: Vec<Result<SeedResult, String>> = self
+            .profiles
+            .par_iter()
+            .map(|profile| {
+                let run = run_traction(&params, profile, &options)
+                    .map_err(|e| SimulateError::from(e).to_string())?;
+                let trace = run.trace.as_deref().unwrap_or(&[]);
+                let samples = samples(trace);
+                let (tcheck, t) =
+                    Self::thermal_check(thermal, &bin(&samples, TRACTION_THERMAL_WINDOW_S))?;
+                let ref_kmh = trace
+                    .iter()
+                    .map(|r| r.speed_ref_kmh.abs())
+                    .fold(0.0, f64::max)
+                    .max(1e-9);
+                let checks = [
+                    Check::at_least(
+                        "sim_rms_torque",
+                        run.summary.rms_torque_nm,
+                        m.cont_torque_nm,
+                        "nm",
+                    ),
+                    Check::at_least(
+                        "speed_tracking",
+                        100.0 * m_s_to_kmh(run.summary.max_speed_error) / ref_kmh,
+                        SPEED_BAND_PCT,
+                        "pct",
+                    ),
+                    tcheck,
+                ];
+                let points: Vec<OperatingPoint> = samples
+                    .iter()
+                    .map(|s| OperatingPoint::new(s.t_s, s.torque_nm, s.speed_rad_s))
+                    .collect();
+                let (shaft_j, dc_j) =
+                    Self::energy_j(thermal, &points, t.peak_winding_c.min(t.limit_c))?;
+                Ok(SeedResult {
+                    checks,
+                    thermal: t,
+                    rms_nm: run.summary.rms_torque_nm,
+                    peak_nm: run.summary.peak_torque_nm,
+                    shaft_j,
+                    dc_j,
+                    span_s: run.span_s.1 - run.span_s.0,
+                })
+            })
+            .collect();
+        for r in per_seed {
+            let r = r?;
+            if r.checks.iter().all(Check::passed) {
                 passed += 1;
             }
             worst = Some(match worst {
-                None => checks,
+                None => r.checks,
                 Some(w) => [
-                    w[0].worse(checks[0]),
-                    w[1].worse(checks[1]),
-                    w[2].worse(checks[2]),
+                    w[0].worse(r.checks[0]),
+                    w[1].worse(r.checks[1]),
+                    w[2].worse(r.checks[2]),
                 ],
             });
-            if worst_thermal.is_none_or(|w| t.margin_k < w.margin_k) {
-                worst_thermal = Some(t);
+            if worst_thermal.is_none_or(|w| r.thermal.margin_k < w.margin_k) {
+                worst_thermal = Some(r.thermal);
             }
-            out.metrics.rms_torque_nm = out.metrics.rms_torque_nm.max(run.summary.rms_torque_nm);
-            out.metrics.peak_torque_nm = out.metrics.peak_torque_nm.max(run.summary.peak_torque_nm);
-            let points: Vec<OperatingPoint> = samples
-                .iter()
-                .map(|s| OperatingPoint::new(s.t_s, s.torque_nm, s.speed_rad_s))
-                .collect();
-            let (shaft, dc) = Self::energy_j(thermal, &points, t.peak_winding_c.min(t.limit_c))?;
-            shaft_sum += shaft;
-            dc_sum += dc;
-            span_sum += run.span_s.1 - run.span_s.0;
+            out.metrics.rms_torque_nm = out.metrics.rms_torque_nm.max(r.rms_nm);
+            out.metrics.peak_torque_nm = out.metrics.peak_torque_nm.max(r.peak_nm);
+            shaft_sum += r.shaft_j;
+            dc_sum += r.dc_j;
+            span_sum += r.span_s;
         }
         if let Some(w) = worst {
             out.checks.extend(w);
