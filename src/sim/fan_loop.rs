@@ -512,13 +512,7 @@ pub fn run_fan_with<I: Integrator>(
 /// # Errors
 /// [`SimError::Write`] if serialising or writing fails.
 pub fn write_trace_csv<W: std::io::Write>(rows: &[FanTraceRow], writer: W) -> Result<(), SimError> {
-    let mut w = csv::Writer::from_writer(writer);
-    for r in rows {
-        w.serialize(r).map_err(SimError::Write)?;
-    }
-    w.flush()
-        .map_err(|e| SimError::Write(csv::Error::from(e)))?;
-    Ok(())
+    super::write_rows_csv(rows, writer)
 }
 
 #[cfg(test)]

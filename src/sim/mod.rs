@@ -60,6 +60,20 @@ pub use traction_loop::{
 /// Ratio between the fastest time constant and the default step: `h = τ_min / 5`.
 pub const STEPS_PER_FASTEST_TIME_CONSTANT: f64 = 5.0;
 
+/// Writes serialisable rows as CSV with a header row (the field names, units in them).
+pub(crate) fn write_rows_csv<T: serde::Serialize, W: std::io::Write>(
+    rows: &[T],
+    writer: W,
+) -> Result<(), SimError> {
+    let mut w = csv::Writer::from_writer(writer);
+    for r in rows {
+        w.serialize(r).map_err(SimError::Write)?;
+    }
+    w.flush()
+        .map_err(|e| SimError::Write(csv::Error::from(e)))?;
+    Ok(())
+}
+
 /// The default fixed step for a loop whose fastest time constant is `fastest_time_constant_s`:
 /// `h = τ_min / 5`, s.
 ///
