@@ -465,7 +465,13 @@ pub fn run_fan_with<I: Integrator>(
     let mut acc = Accumulators::new(settings);
     let x0 = [0.0; 3];
     let mut trace = if options.keep_trace {
-        let n = ((end_s / step_s) as usize).saturating_add(2 * params.periods as usize + 8);
+        // Fixed steps: the row count is known. Adaptive steps take far fewer rows than the
+        // nominal step suggests; start small and let the vector grow (reserving the nominal
+        // count would map and unmap megabytes per run, which serialises parallel sweeps).
+        let n = match options.adaptive {
+            Some(_) => 4096,
+            None => ((end_s / step_s) as usize).saturating_add(2 * params.periods as usize + 8),
+        };
         let mut v = Vec::with_capacity(n.min(50_000_000));
         let u = schedule.value_at(0.0, false);
         v.push(trace_row(0.0, &system.outputs(0.0, &x0, &u), &u));

@@ -663,7 +663,11 @@ pub fn run_traction_with<I: Integrator>(
     let mut energy = TractionEnergy::default();
     let mut peak_brake_force_n = 0.0f64;
     let mut trace = if options.keep_trace {
-        let n = ((t_end - t0) / step_s) as usize;
+        // As in the fan loop: adaptive runs start small and grow.
+        let n = match options.adaptive {
+            Some(_) => 4096,
+            None => ((t_end - t0) / step_s) as usize,
+        };
         let mut v = Vec::with_capacity(n.saturating_add(16).min(1 << 22));
         v.push(trace_row(&system.outputs(t0, &x0, &u0), &u0));
         Some(v)
