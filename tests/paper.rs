@@ -283,7 +283,19 @@ fn energy_and_thermal_figures_of_the_paper_drives_are_consistent() {
     let w = motorsizer::units::rpm_to_rad_s(s.hydraulic.reference.pump_speed_rpm);
     let rms = h.rms_torque_nm.unwrap();
     assert!((rms - 1e3 * s.hydraulic.reference.p_rms_total_kw / w).abs() < 1e-9);
-    // Shaft energy per shift: the mean summed power over the 8 h shift.
+    // Shaft energy per shift: the mean of the summed power profile over the 8 h shift
+    // (the pump motor's shaft power is the consumers' hydraulic power).
+    let (study, _) = paper();
+    let profile = motorsizer::hydraulic::summed_profile(
+        study.hydraulic.reference_scenario(),
+        motorsizer::hydraulic::Selection::All,
+    )
+    .unwrap();
+    let mean_kw = motorsizer::duty::mean(&profile).unwrap() / 1e3;
+    assert!(
+        (h.energy_shaft_kwh - mean_kw * 8.0).abs() < 1e-9 * h.energy_shaft_kwh,
+        "{h:?}"
+    );
     let b = s.battery.as_ref().unwrap();
     assert!(b.battery_kwh > b.zero_emission_energy_kwh && b.battery_mass_kg > 0.0);
     // battery mass = zero-emission energy / (specific energy x usable depth of discharge)

@@ -20,9 +20,10 @@ use crate::sim::{
 };
 use crate::simulate;
 use crate::study::Study;
+use crate::sweep::evaluate::pump_segments;
 use crate::sweep::mission::{Sample, bin, samples};
-use crate::sweep::{DesignSpec, Drive, Outcome};
-use crate::thermal::{Periodic, ThermalModel, ThermalSettings};
+use crate::sweep::{DesignSpec, Outcome};
+use crate::thermal::{LoadSegment, Periodic, ThermalModel, ThermalSettings};
 use crate::units::{m_s_to_kmh, rad_s_to_rpm};
 
 use super::OutputError;
@@ -48,12 +49,9 @@ fn traction_trace(rows: &[TractionTraceRow]) -> TractionTrace {
 }
 
 /// Winding temperature over one cycle at the periodic steady state, `(time s, °C)`.
-fn winding_cycle(m: &Motor, samples: &[Sample], window_s: f64) -> Option<(Vec<(f64, f64)>, f64)> {
+fn winding_cycle(m: &Motor, segments: &[LoadSegment]) -> Option<(Vec<(f64, f64)>, f64)> {
     let model = ThermalModel::from_motor(m, &ThermalSettings::default()).ok()?;
-    match model
-        .periodic_steady_state(&bin(samples, window_s), true, 4)
-        .ok()?
-    {
+    match model.periodic_steady_state(segments, true, 4).ok()? {
         Periodic::Settled(p) => Some((
             p.cycle
                 .samples
@@ -64,6 +62,14 @@ fn winding_cycle(m: &Motor, samples: &[Sample], window_s: f64) -> Option<(Vec<(f
         )),
         Periodic::Runaway { .. } => None,
     }
+}
+
+/// Operating points `(min⁻¹, N·m)` of mission samples.
+fn points(samples: &[Sample]) -> Vec<(f64, f64)> {
+    samples
+        .iter()
+        .map(|s| (rad_s_to_rpm(s.speed_rad_s), s.torque_nm))
+        .collect()
 }
 
 fn traction_rows(study: &Study, m: &Motor, ratio: f64) -> Option<Vec<TractionTraceRow>> {
@@ -186,46 +192,42 @@ pub fn figures(
         for o in members {
             let m = &catalog.motors()[o.spec.motor()];
             let drive = o.spec.drive().as_str();
-            let (samples, window) = match o.spec {
-                DesignSpec::Traction { ratio, .. } => (
-                    traction_rows(study, m, ratio).map(|r| samples(&r)),
-                    crate::sweep::evaluate::TRACTION_THERMAL_WINDOW_S,
-                ),
-                DesignSpec::Fan { .. } => (
-                    fan_run(study, Some(m), Some(&o.spec))
-                        .and_then(|r| r.trace)
-                        .map(|r| samples(&r)),
-                    crate::sweep::evaluate::FAN_THERMAL_WINDOW_S,
-                ),
-                DesignSpec::Hydraulic { .. } => {
-                    let w = study.hydraulic.pump_speed_rad_s;
-                    let profile = crate::hydraulic::summed_profile(
-                        study.hydraulic.reference_scenario(),
-                        crate::hydraulic::Selection::All,
-                    )
-                    .ok();
+            // The operating points and the thermal load cycle the evaluation judged: binned
+            // simulated missions for traction and fan, the exact pump cycle for hydraulic.
+            let cycle: Option<(Vec<(f64, f64)>, Vec<LoadSegment>)> = match o.spec {
+                DesignSpec::Traction { ratio, .. } => traction_rows(study, m, ratio).map(|r| {
+                    let s = samples(&r);
                     (
-                        profile.map(|p| {
-                            let mut t = 0.0;
-                            let mut s = Vec::new();
-                            for seg in p {
-                                for tt in [t, t + seg.duration_s] {
-                                    s.push(Sample {
-                                        t_s: tt,
-                                        torque_nm: seg.value / w,
-                                        speed_rad_s: w,
-                                    });
-                                }
-                                t += seg.duration_s;
-                            }
-                            s.dedup_by(|a, b| a.t_s <= b.t_s);
-                            s
-                        }),
-                        1.0,
+                        points(&s),
+                        bin(&s, crate::sweep::evaluate::TRACTION_THERMAL_WINDOW_S),
                     )
-                }
+                }),
+                DesignSpec::Fan { .. } => fan_run(study, Some(m), Some(&o.spec))
+                    .and_then(|r| r.trace)
+                    .map(|r| {
+                        let s = samples(&r);
+                        (
+                            points(&s),
+                            bin(&s, crate::sweep::evaluate::FAN_THERMAL_WINDOW_S),
+                        )
+                    }),
+                DesignSpec::Hydraulic { .. } => crate::hydraulic::summed_profile(
+                    study.hydraulic.reference_scenario(),
+                    crate::hydraulic::Selection::All,
+                )
+                .ok()
+                .map(|p| {
+                    let seg = pump_segments(&p, study.hydraulic.pump_speed_rad_s);
+                    let pts = seg
+                        .iter()
+                        .map(|g| (rad_s_to_rpm(g.speed_rad_s), g.torque_nm))
+                        .collect();
+                    (pts, seg)
+                }),
             };
-            let Some(samples) = samples else { continue };
+            let Some((pts, segments)) = cycle else {
+                continue;
+            };
             out.push(
                 figures::operating_points(
                     &format!("envelope-{drive}"),
@@ -234,15 +236,12 @@ pub fn figures(
                         drive: drive.to_string(),
                         continuous: m.continuous_envelope(),
                         peak: m.peak_envelope(),
-                        points: samples
-                            .iter()
-                            .map(|s| (rad_s_to_rpm(s.speed_rad_s), s.torque_nm))
-                            .collect(),
+                        points: pts,
                     },
                 )
                 .map_err(render)?,
             );
-            if let Some((pts, limit)) = winding_cycle(m, &samples, window) {
+            if let Some((pts, limit)) = winding_cycle(m, &segments) {
                 out.push(
                     figures::winding_temperature(&format!("winding-{drive}"), &m.id, &pts, limit)
                         .map_err(render)?,
@@ -353,7 +352,6 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
             })
             .collect()
     });
-    let _ = Drive::ALL;
     Report {
         title: study.name.clone(),
         description: study.description.clone(),

@@ -399,7 +399,6 @@ impl Summary {
                 battery_mass_kg: m.iter().map(|o| o.metrics.battery_mass_kg).sum(),
             }
         });
-        let w = study.hydraulic.pump_speed_rad_s;
         let bound = match &r.bound {
             Ok(lb) => {
                 let catalog = min_mass.map(|m| m.iter().map(|o| o.motor_mass_kg).sum::<f64>());
@@ -477,7 +476,6 @@ impl Summary {
             lower_bound: bound,
             paper_comparison: None,
         };
-        let _ = w;
         if study.compare_with_paper {
             summary.paper_comparison = Some(paper::compare(|key| summary.value(key)));
         }

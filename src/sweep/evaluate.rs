@@ -583,11 +583,7 @@ impl<'a> Context<'a> {
         let mut checks: Option<[Check; 4]> = None;
         let mut worst_thermal: Option<ThermalCheck> = None;
         for (k, (sizing, profile)) in self.hydraulic.iter().enumerate() {
-            let segments: Vec<LoadSegment> = profile
-                .iter()
-                .map(|s| LoadSegment::new(s.duration_s, s.value / w, w))
-                .collect();
-            let (tcheck, t) = Self::thermal_check(thermal, &segments)?;
+            let (tcheck, t) = Self::thermal_check(thermal, &pump_segments(profile, w))?;
             let c = [
                 Check::at_least(
                     "hyd_rms_power",
@@ -646,6 +642,15 @@ impl<'a> Context<'a> {
         }
         Ok(())
     }
+}
+
+/// The pump motor's load cycle at constant speed `speed_rad_s`: torque P/ω on each segment of
+/// the summed hydraulic power profile (exact, piecewise constant).
+pub fn pump_segments(profile: &[Segment], speed_rad_s: f64) -> Vec<LoadSegment> {
+    profile
+        .iter()
+        .map(|s| LoadSegment::new(s.duration_s, s.value / speed_rad_s, speed_rad_s))
+        .collect()
 }
 
 /// Steady gradeability (eq. 3) at the cleaning speed with envelope `env` at gear `g`, percent.
