@@ -64,6 +64,9 @@ fn winding_cycle(m: &Motor, segments: &[LoadSegment]) -> Option<(Vec<(f64, f64)>
     }
 }
 
+/// A chosen motor's operating points `(min⁻¹, N·m)` and its thermal load cycle.
+type MotorCycle = (Vec<(f64, f64)>, Vec<LoadSegment>);
+
 /// Operating points `(min⁻¹, N·m)` of mission samples.
 fn points(samples: &[Sample]) -> Vec<(f64, f64)> {
     samples
@@ -194,7 +197,7 @@ pub fn figures(
             let drive = o.spec.drive().as_str();
             // The operating points and the thermal load cycle the evaluation judged: binned
             // simulated missions for traction and fan, the exact pump cycle for hydraulic.
-            let cycle: Option<(Vec<(f64, f64)>, Vec<LoadSegment>)> = match o.spec {
+            let cycle: Option<MotorCycle> = match o.spec {
                 DesignSpec::Traction { ratio, .. } => traction_rows(study, m, ratio).map(|r| {
                     let s = samples(&r);
                     (
