@@ -372,9 +372,50 @@ fn mission_energy_rejects_bad_input() {
     let p = OperatingPoint::new;
     assert!(mission_energy(&m, &[p(0.0, 1.0, 1.0)], 20.0).is_err());
     assert!(mission_energy(&m, &[p(0.0, 1.0, 1.0), p(0.0, 1.0, 1.0)], 20.0).is_err());
-    assert!(mission_energy(&m, &[p(0.0, 1.0, 1.0), p(1.0, f64::NAN, 1.0)], 20.0).is_err());
+    // The error names the sample and the quantity.
+    let err = mission_energy(&m, &[p(0.0, 1.0, 1.0), p(1.0, f64::NAN, 1.0)], 20.0)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("point 1 torque_nm"), "{err}");
+    let err = mission_energy(&m, &[p(0.0, 1.0, 1.0), p(1.0, 1.0, f64::INFINITY)], 20.0)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("point 1 speed_rad_s"), "{err}");
     assert!(mission_energy(&m, &[p(0.0, 1.0, 1.0), p(1.0, 1.0, 1.0)], f64::INFINITY).is_err());
     let mut bad = m;
     bad.k_eddy_w_s2 = -1.0;
     assert!(mission_energy(&bad, &[p(0.0, 1.0, 1.0), p(1.0, 1.0, 1.0)], 20.0).is_err());
+}
+
+/// Torque and speed both change sign inside one interval (two cuts): |T| and |ω| terms are
+/// still exact. Inverter loss k_inv·|T| over T: −a → b linear is k_inv·(a² + b²)/(2(a + b))·t;
+/// the speed-linear loss k_lin·|ω| over ω: −c → d likewise.
+#[test]
+fn mission_energy_two_sign_changes_in_one_interval() {
+    let m = LossModel {
+        k_cu_w_per_nm2: 0.0,
+        cu_alpha_per_k: 0.0,
+        k_lin_w_s: 0.3,
+        k_eddy_w_s2: 0.0,
+        k_wind_w_s3: 0.0,
+        k_inv_w_per_nm: 0.2,
+        p_inv0_w: 0.0,
+    };
+    let (a, b, c, d, t) = (30.0, 90.0, 200.0, 50.0, 4.0);
+    let e = mission_energy(
+        &m,
+        &[
+            OperatingPoint::new(0.0, -a, c),
+            OperatingPoint::new(t, b, -d),
+        ],
+        20.0,
+    )
+    .unwrap();
+    let abs_int = |x0: f64, x1: f64| (x0 * x0 + x1 * x1) / (2.0 * (x0 + x1)) * t;
+    let expected = 0.2 * abs_int(a, b) + 0.3 * abs_int(c, d);
+    assert!(
+        rel(e.losses_j, expected) < 1e-12,
+        "{} vs {expected}",
+        e.losses_j
+    );
 }

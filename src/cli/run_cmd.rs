@@ -136,7 +136,9 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     } else {
         DesignsWriter::create(&designs_path).map_err(Failure::other)?
     };
+    let mut phases = Phases::default();
     let result = pool.install(|| {
+        let t = Instant::now();
         let sweep = motorsizer::sweep::run_sweep(
             &ctx,
             start..ctx.space.len(),
@@ -147,7 +149,11 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
                 bar.set_position(p.done as u64);
             },
         )?;
-        motorsizer::run::finish(&ctx, sweep).map_err(RunFailure::Sizing)
+        phases.sweep_s = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let r = motorsizer::run::finish(&ctx, sweep).map_err(RunFailure::Sizing);
+        phases.finish_s = t.elapsed().as_secs_f64();
+        r
     });
     bar.finish_and_clear();
     let result = result.map_err(|e| match e {
@@ -157,16 +163,26 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         RunFailure::Output(e) => Failure::other(e),
     })?;
     writer.finish().map_err(Failure::other)?;
+    let t = Instant::now();
     let (summary, mut written) =
         output::write_run(&dir, &study, &result).map_err(Failure::other)?;
-    let pictures = output::pictures::write(&dir, &study, &catalog, &result, &summary)
+    // The figures re-simulate the chosen designs: on the run's pool, so `--jobs` holds for
+    // the whole run.
+    let pictures = pool
+        .install(|| output::pictures::write(&dir, &study, &catalog, &result, &summary))
         .map_err(Failure::other)?;
+    phases.outputs_s = t.elapsed().as_secs_f64();
     let wall_s = started.elapsed().as_secs_f64();
     let timing = serde_json::json!({
         "wall_time_s": wall_s,
         "designs": result.designs,
         "designs_per_s": result.designs as f64 / wall_s.max(1e-9),
         "threads": pool.current_num_threads(),
+        "phases_s": {
+            "sweep": phases.sweep_s,
+            "sets_refinement_bound": phases.finish_s,
+            "files_plots_report": phases.outputs_s,
+        },
     });
     let timing_path = dir.join("timing.json");
     output::write_json(&timing_path, &timing).map_err(Failure::other)?;
@@ -189,6 +205,14 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     );
     println!("report: {}", dir.join("report.html").display());
     Ok(())
+}
+
+/// Wall time of the run's phases, s (for `timing.json`).
+#[derive(Debug, Default)]
+struct Phases {
+    sweep_s: f64,
+    finish_s: f64,
+    outputs_s: f64,
 }
 
 /// Whether to resume, after checking that the output folder may be written: results of

@@ -491,9 +491,21 @@ pub fn mission_energy(
         ));
     }
     for (i, p) in points.iter().enumerate() {
-        check_finite(&format!("point {i} time_s"), p.time_s)?;
-        check_finite(&format!("point {i} torque_nm"), p.torque_nm)?;
-        check_finite(&format!("point {i} speed_rad_s"), p.speed_rad_s)?;
+        // The quantity's name is only formatted for the error: this loop runs over every
+        // sample of every design of a sweep.
+        for (name, value) in [
+            ("time_s", p.time_s),
+            ("torque_nm", p.torque_nm),
+            ("speed_rad_s", p.speed_rad_s),
+        ] {
+            if !value.is_finite() {
+                return Err(LossError::invalid(
+                    format!("point {i} {name}"),
+                    value,
+                    "a finite number",
+                ));
+            }
+        }
         if i > 0 && p.time_s <= points[i - 1].time_s {
             return Err(LossError::invalid(
                 format!("point {i} time_s"),
@@ -515,15 +527,19 @@ pub fn mission_energy(
         let (p0, p1) = (w[0], w[1]);
         let dt = p1.time_s - p0.time_s;
         // Breakpoints in the local coordinate u ∈ [0, 1].
-        let mut cuts = vec![0.0, 1.0];
+        // At most two interior cuts (one zero of T, one of ω); a fixed array, no allocation.
+        let mut cuts = [0.0, 1.0, 1.0, 1.0];
+        let mut n = 2;
         for (a, b) in [
             (p0.torque_nm, p1.torque_nm),
             (p0.speed_rad_s, p1.speed_rad_s),
         ] {
             if (a < 0.0 && b > 0.0) || (a > 0.0 && b < 0.0) {
-                cuts.push(a / (a - b));
+                cuts[n] = a / (a - b);
+                n += 1;
             }
         }
+        let cuts = &mut cuts[..n];
         cuts.sort_by(f64::total_cmp);
         for c in cuts.windows(2) {
             let (u0, u1) = (c[0], c[1]);
