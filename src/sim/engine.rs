@@ -239,6 +239,10 @@ where
         ));
     }
     let error_exponent = -1.0 / f64::from(I::EMBEDDED_ORDER + 1);
+    // Below this error the controller's factor 0.9·err^(−1/(q+1)) exceeds the growth limit 5.
+    // Slightly below the exact threshold (0.9/5)^(q+1), so the clamp decides only where the
+    // power would have been clamped anyway: the steps are bit-identical to computing it.
+    let clamp_low_err = (0.9f64 / 5.0).powi(I::EMBEDDED_ORDER as i32 + 1) * (1.0 - 1e-12);
     let mut h_nom = match adaptive {
         Some(tol) => step_s.min(tol.max_step_s),
         None => step_s,
@@ -306,6 +310,9 @@ where
             // Dormand–Prince), growth within [0.2, 5]; a non-finite estimate shrinks the step.
             let factor = if !err.is_finite() {
                 0.2
+            } else if err < clamp_low_err {
+                // 0.9·err^(−1/(q+1)) ≥ 5: the growth limit, without computing the power.
+                5.0
             } else if err > 0.0 {
                 let shrink = match I::EMBEDDED_ORDER {
                     // err^(−1/3) without the cost of a general power (a hot path for

@@ -418,12 +418,8 @@ impl<'a> Context<'a> {
                     ),
                     tcheck,
                 ];
-                let points: Vec<OperatingPoint> = samples
-                    .iter()
-                    .map(|s| OperatingPoint::new(s.t_s, s.torque_nm, s.speed_rad_s))
-                    .collect();
                 let (shaft_j, dc_j) =
-                    Self::energy_j(thermal, &points, t.peak_winding_c.min(t.limit_c))?;
+                    Self::energy_j(thermal, &samples, t.peak_winding_c.min(t.limit_c))?;
                 Ok(SeedResult {
                     checks,
                     thermal: t,
@@ -560,11 +556,7 @@ impl<'a> Context<'a> {
         out.metrics.peak_torque_nm = run.summary.peak_torque_nm;
         out.metrics.thermal_peak_winding_c = t.peak_winding_c;
         out.metrics.thermal_margin_k = t.margin_k;
-        let points: Vec<OperatingPoint> = samples
-            .iter()
-            .map(|s| OperatingPoint::new(s.t_s, s.torque_nm, s.speed_rad_s))
-            .collect();
-        let (shaft, dc) = Self::energy_j(thermal, &points, t.peak_winding_c.min(t.limit_c))?;
+        let (shaft, dc) = Self::energy_j(thermal, &samples, t.peak_winding_c.min(t.limit_c))?;
         self.energy(out, shaft, dc, run.end_s);
         Ok(())
     }

@@ -6,45 +6,37 @@
 //! heating, ∝ T², is exact) and the mean speed. Windows much shorter than the winding time
 //! constant (tens to hundreds of seconds) make the binning error negligible.
 
+use crate::losses::OperatingPoint;
 use crate::thermal::LoadSegment;
 
-/// One sample of a mission: torque and speed at a time (linear in between).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time, s.
-    pub t_s: f64,
-    /// Shaft torque, N·m.
-    pub torque_nm: f64,
-    /// Shaft speed, rad/s.
-    pub speed_rad_s: f64,
+/// One sample of a mission: torque and speed at a time, linear in between. The same type
+/// the energy balance ([`mission_energy`](crate::losses::mission_energy)) takes, so one
+/// vector of samples serves the thermal binning and the energy.
+pub type Sample = OperatingPoint;
+
+/// A trace row that is a mission sample.
+pub trait AsSample {
+    /// The row's (t, T, ω).
+    fn sample(&self) -> Sample;
 }
 
-impl From<&crate::sim::TractionTraceRow> for Sample {
-    fn from(r: &crate::sim::TractionTraceRow) -> Sample {
-        Sample {
-            t_s: r.time_s,
-            torque_nm: r.torque_nm,
-            speed_rad_s: crate::units::rpm_to_rad_s(r.motor_speed_rpm),
-        }
+impl AsSample for crate::sim::TractionTraceRow {
+    fn sample(&self) -> Sample {
+        let w = crate::units::rpm_to_rad_s(self.motor_speed_rpm);
+        OperatingPoint::new(self.time_s, self.torque_nm, w)
     }
 }
 
-impl From<&crate::sim::FanTraceRow> for Sample {
-    fn from(r: &crate::sim::FanTraceRow) -> Sample {
-        Sample {
-            t_s: r.time_s,
-            torque_nm: r.torque_nm,
-            speed_rad_s: crate::units::rpm_to_rad_s(r.motor_speed_rpm),
-        }
+impl AsSample for crate::sim::FanTraceRow {
+    fn sample(&self) -> Sample {
+        let w = crate::units::rpm_to_rad_s(self.motor_speed_rpm);
+        OperatingPoint::new(self.time_s, self.torque_nm, w)
     }
 }
 
 /// The samples of a trace (traction or fan rows).
-pub fn samples<'a, R: 'a>(rows: &'a [R]) -> Vec<Sample>
-where
-    Sample: From<&'a R>,
-{
-    rows.iter().map(Sample::from).collect()
+pub fn samples<R: AsSample>(rows: &[R]) -> Vec<Sample> {
+    rows.iter().map(AsSample::sample).collect()
 }
 
 /// Integrals of one window.
@@ -57,12 +49,12 @@ struct Window {
 
 /// Adds the linear piece between `a` and `b` restricted to [t0, t1] ⊂ [a.t, b.t].
 fn add_piece(w: &mut Window, a: &Sample, b: &Sample, t0: f64, t1: f64) {
-    let h = b.t_s - a.t_s;
+    let h = b.time_s - a.time_s;
     if h <= 0.0 || t1 <= t0 {
         return;
     }
     let at = |t: f64| {
-        let s = (t - a.t_s) / h;
+        let s = (t - a.time_s) / h;
         (
             a.torque_nm + s * (b.torque_nm - a.torque_nm),
             a.speed_rad_s + s * (b.speed_rad_s - a.speed_rad_s),
@@ -84,7 +76,7 @@ pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
     if samples.len() < 2 || window_s.is_nan() || window_s <= 0.0 {
         return out;
     }
-    let t_start = samples[0].t_s;
+    let t_start = samples[0].time_s;
     let mut edge = t_start + window_s;
     let mut cur = Window::default();
     let flush = |cur: &mut Window, out: &mut Vec<LoadSegment>| {
@@ -99,14 +91,14 @@ pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
     };
     for pair in samples.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
-        let mut t0 = a.t_s;
-        while b.t_s > edge {
+        let mut t0 = a.time_s;
+        while b.time_s > edge {
             add_piece(&mut cur, a, b, t0, edge);
             flush(&mut cur, &mut out);
             t0 = edge;
             edge += window_s;
         }
-        add_piece(&mut cur, a, b, t0, b.t_s);
+        add_piece(&mut cur, a, b, t0, b.time_s);
     }
     flush(&mut cur, &mut out);
     out
@@ -117,11 +109,7 @@ mod tests {
     use super::*;
 
     fn s(t_s: f64, torque_nm: f64, speed_rad_s: f64) -> Sample {
-        Sample {
-            t_s,
-            torque_nm,
-            speed_rad_s,
-        }
+        Sample::new(t_s, torque_nm, speed_rad_s)
     }
 
     #[test]
