@@ -1,6 +1,8 @@
 //! Design evaluation and set optimisation: one design of each drive of the default study
 //! (full simulation on every road profile, thermal check, energy), and the exact Pareto front
-//! of the drive sets over 1000 designs per drive (10⁹ implied sets).
+//! of the drive sets over 1000 designs per drive (10⁹ implied sets); and a slice of the default
+//! study's sweep (the last traction designs and the first fan designs, streamed in order as
+//! `run` does) on one and on two threads, whose ratio is the parallel speed-up.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -10,7 +12,7 @@ use motorsizer::catalog::Catalog;
 use motorsizer::optim::pareto::Point;
 use motorsizer::optim::sets::set_front;
 use motorsizer::study::Study;
-use motorsizer::sweep::{Context, DesignSpec};
+use motorsizer::sweep::{Context, DesignSpec, SweepResult, run_sweep};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -74,5 +76,41 @@ fn sets(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, evaluate, sets);
+fn sweep_threads(c: &mut Criterion) {
+    let study = Study::load(Path::new("studies/sweeper.toml")).unwrap();
+    let catalog = Catalog::load(&study.catalog_path).unwrap();
+    let ctx = Context::new(&study, &catalog).unwrap();
+    // 15 traction designs (16 missions each) and 241 fan designs.
+    let first_fan = ctx.space.count(motorsizer::sweep::Drive::Traction);
+    let ids = first_fan - 15..first_fan + 241;
+    let mut g = c.benchmark_group("sweep slice, 256 designs");
+    g.sample_size(10);
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        g.bench_function(format!("{threads} thread(s)"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    let mut rows = 0usize;
+                    let r = run_sweep::<()>(
+                        &ctx,
+                        ids.clone(),
+                        SweepResult::default(),
+                        &mut |o| {
+                            rows += black_box(o.id) & 1;
+                            Ok(())
+                        },
+                        &|_| {},
+                    );
+                    black_box((r.is_ok(), rows))
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, evaluate, sets, sweep_threads);
 criterion_main!(benches);
