@@ -18,15 +18,18 @@
 //! - [`losses`]: motor and inverter losses, efficiency-map fit, mission energy, battery size;
 //! - [`thermal`]: lumped thermal network, periodic steady state, the thermal check;
 //! - [`sim`]: the time-domain simulation engine (integrators, controls, road profiles, loops);
+//!   [`simulate`]: a study's drives as closed-loop parameters for [`sim`];
+//! - [`check`]: the checks of a design as data (required, available, margin), the binding one;
 //! - [`reference`](mod@reference): the paper's sizing of each drive for a study;
-//! - [`sweep`]: the parallel design sweeps;
-//! - [`batch`]: shards of a study (Slurm, Kubernetes, AWS Batch) and their exact merge;
-//! - [`run`](mod@run): the study runner; [`output`]: result files; [`paper`]: the paper's numbers;
-//! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts;
-//! - [`plots`]: SVG figures (Figs. 1–9 and the design plots); [`report`]: the HTML report page.
+//! - [`sweep`]: the design space and the parallel, streamed evaluation of every design;
+//! - [`refine`]: the continuous gear-ratio refinement (argmin Brent) of each traction motor;
 //! - [`bound`]: the convex lower bound: catalog scaling laws and the lightest ideal scalable
 //!   motors as geometric programs;
-//! - [`optim`]: adapters over the solver crates (argmin, clarabel).
+//! - [`optim`]: adapters over the solver crates (argmin, clarabel), Pareto fronts, drive sets;
+//! - [`run`](mod@run): the study runner (sweep, sets, refinement, bound);
+//! - [`batch`]: shards of a study (Slurm, Kubernetes, AWS Batch) and their exact merge;
+//! - [`output`]: result files (atomic writes); [`plots`]: SVG figures (Figs. 1–9 and the
+//!   design plots); [`report`]: the HTML report page; [`paper`]: the paper's numbers.
 //!
 //! The library never prints; the `motorsizer` binary does.
 
