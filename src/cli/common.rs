@@ -1,5 +1,5 @@
-//! Helpers of the batch subcommands (`shard`, `merge`, `slurm`): loading the inputs, the
-//! worker pool, the progress bar and the exit code of a batch error.
+//! Helpers shared by the subcommands (`run`, `shard`, `merge`, `slurm`): loading the inputs,
+//! the worker pool, the progress bar and the exit code of a batch error.
 
 use std::path::Path;
 

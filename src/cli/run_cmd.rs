@@ -4,16 +4,13 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
-use motorsizer::catalog::Catalog;
 use motorsizer::output::designs_csv::{self, DesignsWriter};
 use motorsizer::output::identity::{MARKER, RunMarker};
 use motorsizer::output::{self, OutputError, summary::Summary};
 use motorsizer::paper::Relation;
 use motorsizer::reference::SizingError;
-use motorsizer::study::Study;
 
-use super::Failure;
+use super::{Failure, common};
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -74,11 +71,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     if args.jobs == Some(0) {
         return Err(Failure::bad_input("--jobs 0: expected at least 1 thread"));
     }
-    let study = Study::load(&args.study).map_err(Failure::bad_input)?;
-    let catalog = Catalog::load(&study.catalog_path).map_err(Failure::bad_input)?;
-    for w in catalog.warnings() {
-        eprintln!("warning: {w}");
-    }
+    let (study, catalog) = common::load(&args.study)?;
     let dir = args
         .out
         .clone()
@@ -94,18 +87,9 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         let _ = std::fs::remove_file(&partial);
     }
     output::write_json(&dir.join(MARKER), &marker).map_err(Failure::other)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()
-        .map_err(Failure::other)?;
+    let pool = common::pool(args.jobs)?;
     let started = Instant::now();
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} {bar:40} {pos}/{len} designs  {per_sec}  eta {eta}  {msg}",
-        )
-        .map_err(Failure::other)?,
-    );
+    let bar = common::progress_bar()?;
     // An interrupted run's complete rows are read back (bit-identical) and the sweep goes on
     // after them.
     let mut initial = motorsizer::sweep::SweepResult::default();
