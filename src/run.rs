@@ -4,7 +4,8 @@
 //! 2. the sweep: every design simulated and checked, streamed to the caller's sink in design
 //!    order, with the per-drive Pareto fronts kept;
 //! 3. the drive sets: the exact Pareto front of (set mass, DC energy per shift), the
-//!    minimum-mass and minimum-energy sets;
+//!    minimum-mass and minimum-energy sets; a fan design (motor × set-point) is a member only
+//!    if it passes every damper duty scenario, with the figures of the governing one;
 //! 4. the continuous refinement of each feasible traction motor's gear ratio (argmin Brent);
 //! 5. the convex lower bound (clarabel) and the gap of the catalog's lightest set to it.
 //!
@@ -96,6 +97,8 @@ pub fn finish(ctx: &Context<'_>, sweep_result: SweepResult) -> Result<RunResult,
         }
         None => (None, None),
     };
+    // The drive sets see each fan design (motor × set-point) over all its damper duties.
+    let sweep_result = sweep_result.over_fan_duties(ctx.space.fan_duty_scenarios());
     let fan = reference::fan_reference(&study.fan)?;
     let hydraulic = reference::hydraulic_reference(study)?;
     let points = |d: Drive| -> Vec<_> {

@@ -87,15 +87,39 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
         col("set_mass_kg"),
         col("energy_dc_kwh"),
     );
-    let mut by_drive: BTreeMap<String, Vec<(usize, f64, f64)>> = BTreeMap::new();
+    type Row = (usize, f64, f64);
+    let row = |r: &Vec<String>| -> Row {
+        (
+            r[id].parse().unwrap(),
+            r[mass].parse().unwrap(),
+            r[energy].parse().unwrap(),
+        )
+    };
+    let mut by_drive: BTreeMap<String, Vec<Row>> = BTreeMap::new();
+    // A fan design is (motor, set-point); its damper duties are scenarios: it is a set member
+    // only if every duty row is feasible, with the figures of the row of most energy.
+    let (motor, set_point) = (col("motor_id"), col("set_point_rpm"));
+    let mut fan: BTreeMap<(String, String), Vec<(bool, Row)>> = BTreeMap::new();
     for r in &rows {
-        if r[feas] == "true" {
-            by_drive.entry(r[drive].clone()).or_default().push((
-                r[id].parse().unwrap(),
-                r[mass].parse().unwrap(),
-                r[energy].parse().unwrap(),
-            ));
+        if r[drive] == "fan" {
+            fan.entry((r[motor].clone(), r[set_point].clone()))
+                .or_default()
+                .push((r[feas] == "true", row(r)));
+        } else if r[feas] == "true" {
+            by_drive.entry(r[drive].clone()).or_default().push(row(r));
         }
+    }
+    assert!(
+        fan.values().all(|g| g.len() == 2),
+        "two duties per fan design"
+    );
+    for g in fan.values().filter(|g| g.iter().all(|(ok, _)| *ok)) {
+        let worst = g
+            .iter()
+            .map(|(_, x)| *x)
+            .reduce(|w, x| if x.2 > w.2 { x } else { w })
+            .unwrap();
+        by_drive.entry("fan".into()).or_default().push(worst);
     }
     let (t, f, hy) = (
         &by_drive["traction"],

@@ -332,6 +332,10 @@ fn print_summary(s: &Summary) {
         sw.hydraulic.feasible
     );
     println!(
+        "fan: {} designs (motor x set-point) over {} damper duty scenarios each, {} feasible in every one",
+        sw.fan_designs, sw.fan_duty_scenarios, sw.fan_designs_feasible_in_every_duty
+    );
+    println!(
         "\n{:<11} {:>8} {:>9}  {:<24} {:>6}  {:<20} {:>6} {:>5}  {:<20}",
         "best set", "mass_kg", "energy_kwh", "traction", "ratio", "fan", "rpm", "open", "hydraulic"
     );

@@ -309,6 +309,12 @@ pub struct SweepSummary {
     pub fan: DriveCounts,
     /// Hydraulic counts.
     pub hydraulic: DriveCounts,
+    /// Damper duty scenarios (open fractions × periods) of every fan design.
+    pub fan_duty_scenarios: usize,
+    /// Fan designs (motor × set-point) with all their duty scenarios evaluated.
+    pub fan_designs: usize,
+    /// Of which feasible in every duty scenario (the drive sets' fan candidates).
+    pub fan_designs_feasible_in_every_duty: usize,
     /// Road profiles (seeds) per traction design.
     pub road_profiles: u32,
     /// Fraction of the seeds a traction design must pass.
@@ -426,6 +432,9 @@ impl Summary {
             },
         };
         let ratio_of = |o: &Outcome| crate::output::designs_csv::parameters(&o.spec).0;
+        let duties = study.sweep.fan_open_fractions.len() * study.sweep.fan_periods_s.len();
+        let (fan_designs, fan_designs_feasible_in_every_duty) =
+            r.sweep.fan_designs_over_duties(duties);
         let mut summary = Summary {
             study: study.name.clone(),
             tool_version: env!("CARGO_PKG_VERSION"),
@@ -448,6 +457,9 @@ impl Summary {
             battery,
             sweep: SweepSummary {
                 designs: r.designs,
+                fan_duty_scenarios: duties,
+                fan_designs,
+                fan_designs_feasible_in_every_duty,
                 traction: r.sweep.counts(Drive::Traction),
                 fan: r.sweep.counts(Drive::Fan),
                 hydraulic: r.sweep.counts(Drive::Hydraulic),

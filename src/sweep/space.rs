@@ -152,6 +152,11 @@ impl DesignSpace {
         })
     }
 
+    /// Damper duty scenarios of every fan design (open fractions × periods).
+    pub fn fan_duty_scenarios(&self) -> usize {
+        self.open_fractions.len() * self.periods_s.len()
+    }
+
     fn fan_per_motor(&self) -> usize {
         self.set_points_rad_s.len() * self.open_fractions.len() * self.periods_s.len()
     }
@@ -224,6 +229,32 @@ mod tests {
             open_fractions: vec![0.2, 0.4],
             periods_s: vec![460.0],
         }
+    }
+
+    /// `SweepResult` groups a fan design's duty scenarios by their being consecutive.
+    #[test]
+    fn the_duty_scenarios_of_a_fan_design_are_consecutive_ids() {
+        let mut s = space();
+        s.fan_motors = vec![1, 2];
+        s.periods_s = vec![230.0, 460.0, 690.0];
+        assert_eq!(s.fan_duty_scenarios(), 6);
+        let fan: Vec<(usize, u64)> = (0..s.len())
+            .filter_map(|i| match s.get(i) {
+                Some(DesignSpec::Fan {
+                    motor,
+                    set_point_rad_s,
+                    ..
+                }) => Some((motor, set_point_rad_s.to_bits())),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(fan.len(), 2 * 2 * 6);
+        for chunk in fan.chunks(6) {
+            assert!(chunk.iter().all(|k| *k == chunk[0]), "{chunk:?}");
+        }
+        let mut designs: Vec<_> = fan.chunks(6).map(|c| c[0]).collect();
+        designs.dedup();
+        assert_eq!(designs.len(), 4);
     }
 
     #[test]
