@@ -259,3 +259,46 @@ fn designs_csv_reads_back_into_the_same_outcomes_and_the_same_results() {
     let e = read_outcomes(&a.join("designs.csv"), &octx.space, &catalog, 1.0).unwrap_err();
     assert!(e.to_string().contains("designs.csv:"), "{e}");
 }
+
+/// The hydraulic scenarios are work the sweeper meets: a pump design's energy per shift is
+/// that of its governing scenario, the one of most DC energy. Checked on the default study's
+/// two scenarios against the mean of each summed power profile (the shaft power), 1e-9.
+#[test]
+fn a_pump_design_takes_the_energy_of_its_governing_scenario() {
+    let study = Study::load(Path::new("studies/sweeper.toml")).unwrap();
+    assert_eq!(study.hydraulic.scenarios.len(), 2);
+    let catalog = Catalog::load(&study.catalog_path).unwrap();
+    let ctx = Context::new(&study, &catalog).unwrap();
+    let hours = study.shift.hours;
+    let shaft_kwh: Vec<f64> = study
+        .hydraulic
+        .scenarios
+        .iter()
+        .map(|s| {
+            let p = motorsizer::hydraulic::summed_profile(s, motorsizer::hydraulic::Selection::All)
+                .unwrap();
+            motorsizer::duty::mean(&p).unwrap() / 1e3 * hours
+        })
+        .collect();
+    assert!(
+        (shaft_kwh[0] - shaft_kwh[1]).abs() > 1e-3 * shaft_kwh[0],
+        "the scenarios must differ: {shaft_kwh:?}"
+    );
+    let heavier = shaft_kwh.iter().cloned().fold(f64::MIN, f64::max);
+    let first = ctx.space.len() - ctx.space.count(motorsizer::sweep::Drive::Hydraulic);
+    for id in first..ctx.space.len() {
+        let o = ctx.evaluate(id);
+        if o.numerical.is_some() {
+            continue;
+        }
+        // The governing scenario (most DC energy) is the one of most shaft energy here: the
+        // losses grow with the load.
+        let e = o.metrics.energy_shaft_kwh;
+        assert!(
+            (e - heavier).abs() <= 1e-9 * heavier,
+            "{}: {e} vs {shaft_kwh:?}",
+            o.motor_id
+        );
+        assert!(o.metrics.energy_dc_kwh > e, "{}", o.motor_id);
+    }
+}

@@ -574,6 +574,7 @@ impl<'a> Context<'a> {
         );
         let mut checks: Option<[Check; 4]> = None;
         let mut worst_thermal: Option<ThermalCheck> = None;
+        let mut governing: Option<(f64, f64, f64)> = None;
         for (k, (sizing, profile)) in self.hydraulic.iter().enumerate() {
             let (tcheck, t) = Self::thermal_check(thermal, &pump_segments(profile, w))?;
             let c = [
@@ -612,18 +613,23 @@ impl<'a> Context<'a> {
             let rms_nm = sizing.p_rms_total_w / w;
             out.metrics.rms_torque_nm = out.metrics.rms_torque_nm.max(rms_nm);
             out.metrics.peak_torque_nm = out.metrics.peak_torque_nm.max(sizing.p_peak_total_w / w);
-            if k == 0 {
-                // Energy of the reference scenario: exact for piecewise-constant power.
-                let tw = t.peak_winding_c.min(t.limit_c);
-                let (mut shaft, mut dc) = (0.0, 0.0);
-                for s in profile {
-                    let torque = s.value / w;
-                    shaft += s.value * s.duration_s;
-                    dc += thermal.losses.electrical_power_w(torque, w, tw) * s.duration_s;
-                }
-                let period = self.study.hydraulic.scenarios[0].period_s;
-                self.energy(out, shaft, dc, period);
+            // Energy per shift of this scenario: exact for piecewise-constant power. The
+            // scenarios are work the sweeper meets, so the governing one (the most DC energy
+            // per shift, the first on a tie) sets the design's energy and battery.
+            let tw = t.peak_winding_c.min(t.limit_c);
+            let (mut shaft, mut dc) = (0.0, 0.0);
+            for s in profile {
+                let torque = s.value / w;
+                shaft += s.value * s.duration_s;
+                dc += thermal.losses.electrical_power_w(torque, w, tw) * s.duration_s;
             }
+            let period = self.study.hydraulic.scenarios[k].period_s;
+            if governing.is_none_or(|(_, g_dc, g_period)| dc / period > g_dc / g_period) {
+                governing = Some((shaft, dc, period));
+            }
+        }
+        if let Some((shaft, dc, period)) = governing {
+            self.energy(out, shaft, dc, period);
         }
         if let Some(c) = checks {
             out.checks.extend(c);
