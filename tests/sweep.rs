@@ -169,6 +169,20 @@ fn refinement_is_feasible_and_never_worse_than_the_grid() {
         serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
     let refined = json["refined"].as_array().unwrap();
     assert!(!refined.is_empty());
+    // Every traction motor with a feasible grid design is refined (not only those on the
+    // traction front).
+    let (h, rows) = read_csv(&a.join("designs.csv"));
+    let c = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let feasible_motors: std::collections::BTreeSet<&str> = rows
+        .iter()
+        .filter(|r| r[c("drive")] == "traction" && r[c("feasible")] == "true")
+        .map(|r| r[c("motor_id")].as_str())
+        .collect();
+    let refined_motors: std::collections::BTreeSet<&str> = refined
+        .iter()
+        .map(|r| r["motor_id"].as_str().unwrap())
+        .collect();
+    assert_eq!(refined_motors, feasible_motors);
     let study = Study::load(Path::new(SMALL)).unwrap();
     let catalog = Catalog::load(&study.catalog_path).unwrap();
     let ctx = Context::new(&study, &catalog).unwrap();
