@@ -336,8 +336,16 @@ fn print_summary(s: &Summary) {
         sw.fan_designs, sw.fan_duty_scenarios, sw.fan_designs_feasible_in_every_duty
     );
     println!(
-        "\n{:<11} {:>8} {:>9}  {:<24} {:>6}  {:<20} {:>6} {:>5}  {:<20}",
-        "best set", "mass_kg", "energy_kwh", "traction", "ratio", "fan", "rpm", "open", "hydraulic"
+        "\n{:<11} {:>8} {:>9}  {:<24} {:>6}  {:<20} {:>6} {:>10}  {:<20}",
+        "best set",
+        "mass_kg",
+        "energy_kwh",
+        "traction",
+        "ratio",
+        "fan",
+        "rpm",
+        "duty*",
+        "hydraulic"
     );
     for (name, b) in [
         ("min mass", &s.best_sets.min_mass),
@@ -345,7 +353,7 @@ fn print_summary(s: &Summary) {
     ] {
         match b {
             Some(b) => println!(
-                "{:<11} {:>8.1} {:>9.2}  {:<24} {:>6}  {:<20} {:>6} {:>5}  {:<20}",
+                "{:<11} {:>8.1} {:>9.2}  {:<24} {:>6}  {:<20} {:>6} {:>10}  {:<20}",
                 name,
                 b.mass_kg,
                 b.energy_kwh,
@@ -353,12 +361,18 @@ fn print_summary(s: &Summary) {
                 opt(b.gear_ratio, 2),
                 b.fan_motor_id,
                 opt(b.set_point_rpm, 0),
-                opt(b.open_fraction, 2),
+                match (b.open_fraction, b.period_s) {
+                    (Some(o), Some(p)) => format!("{o:.2}/{p:.0}s"),
+                    _ => "-".into(),
+                },
                 b.hydraulic_motor_id
             ),
             None => println!("{name:<11} no feasible set"),
         }
     }
+    println!(
+        "* the fan design's governing damper duty (open fraction / period): the one of most energy among every duty it passes"
+    );
     println!("{} Pareto-optimal sets", s.best_sets.pareto_sets);
     if let (Some(b), Some(c)) = (
         s.lower_bound.total_motor_mass_kg,
