@@ -295,6 +295,7 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
         "ratio",
         "fan",
         "set-point [rpm]",
+        "governing damper duty (open fraction / period)",
         "hydraulic",
     ]
     .map(String::from)
@@ -317,6 +318,10 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
                 opt(b.gear_ratio, 2),
                 b.fan_motor_id.clone(),
                 opt(b.set_point_rpm, 0),
+                match (b.open_fraction, b.period_s) {
+                    (Some(o), Some(p)) => format!("{o:.2} / {p:.0} s"),
+                    _ => "-".into(),
+                },
                 b.hydraulic_motor_id.clone(),
             ]
         })
