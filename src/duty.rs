@@ -3,6 +3,7 @@
 //! The same rule serves torque (fan, traction) and power (hydraulic consumers, eq. (12)).
 
 use crate::PhysicsError;
+use crate::valid;
 
 /// One piece of a piecewise-constant duty cycle: `value` held for `duration_s`.
 ///
@@ -25,20 +26,9 @@ impl Segment {
 fn check(segments: &[Segment]) -> Result<f64, PhysicsError> {
     let mut total_s = 0.0;
     for (i, s) in segments.iter().enumerate() {
-        if !(s.duration_s.is_finite() && s.duration_s >= 0.0) {
-            return Err(PhysicsError::invalid(
-                format!("segment {i} duration_s"),
-                s.duration_s,
-                "a finite number >= 0",
-            ));
-        }
-        if !s.value.is_finite() {
-            return Err(PhysicsError::invalid(
-                format!("segment {i} value"),
-                s.value,
-                "a finite number",
-            ));
-        }
+        let of = |e: valid::InvalidValue| e.of(&format!("segment {i}"));
+        valid::non_negative("duration_s", s.duration_s).map_err(of)?;
+        valid::finite("value", s.value).map_err(of)?;
         total_s += s.duration_s;
     }
     if total_s > 0.0 {

@@ -9,6 +9,7 @@
 
 use crate::PhysicsError;
 use crate::duty::{self, Segment};
+use crate::valid;
 
 /// One pulse of an intermittent consumer within the scenario period.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,13 +79,7 @@ impl HydraulicScenario {
     /// ≥ 0; pulses of finite duration > 0 inside [0, period] and not overlapping within one
     /// consumer (different consumers may overlap).
     pub fn validate(&self) -> Result<(), PhysicsError> {
-        if !(self.period_s.is_finite() && self.period_s > 0.0) {
-            return Err(PhysicsError::invalid(
-                "period_s",
-                self.period_s,
-                "a finite number > 0",
-            ));
-        }
+        valid::positive("period_s", self.period_s)?;
         for (i, c) in self.consumers.iter().enumerate() {
             if c.name.trim().is_empty() {
                 return Err(PhysicsError::invalid(
@@ -134,20 +129,8 @@ fn check_power(name: &str, power_w: f64) -> Result<(), PhysicsError> {
 
 fn check_pulse(name: &str, p: &Pulse, period_s: f64) -> Result<(), PhysicsError> {
     check_power(name, p.power_w)?;
-    if !(p.start_s.is_finite() && p.start_s >= 0.0) {
-        return Err(PhysicsError::invalid(
-            format!("'{name}' pulse start_s"),
-            p.start_s,
-            "a finite number >= 0",
-        ));
-    }
-    if !(p.duration_s.is_finite() && p.duration_s > 0.0) {
-        return Err(PhysicsError::invalid(
-            format!("'{name}' pulse duration_s"),
-            p.duration_s,
-            "a finite number > 0",
-        ));
-    }
+    valid::non_negative(&format!("'{name}' pulse start_s"), p.start_s)?;
+    valid::positive(&format!("'{name}' pulse duration_s"), p.duration_s)?;
     if p.end_s() > period_s * (1.0 + END_SLACK) {
         return Err(PhysicsError::invalid(
             format!("'{name}' pulse end (start_s + duration_s)"),

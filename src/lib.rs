@@ -61,5 +61,7 @@ pub mod sweep;
 pub mod thermal;
 pub mod traction;
 pub mod units;
+mod valid;
 
 pub use physics_error::PhysicsError;
+pub use valid::InvalidValue;

@@ -34,6 +34,8 @@ pub struct RunResult {
     pub hydraulic: HydraulicReference,
     /// Number of designs in the study's space.
     pub designs: usize,
+    /// Damper duty scenarios of every fan design (open fractions × periods).
+    pub fan_duty_scenarios: usize,
     /// Counts and per-drive fronts.
     pub sweep: SweepResult,
     /// The Pareto front of the drive sets.
@@ -121,6 +123,7 @@ pub fn finish(ctx: &Context<'_>, sweep_result: SweepResult) -> Result<RunResult,
         fan,
         hydraulic,
         designs: ctx.space.len(),
+        fan_duty_scenarios: ctx.space.fan_duty_scenarios(),
         sweep: sweep_result,
         sets,
         refined,

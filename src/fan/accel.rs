@@ -1,6 +1,7 @@
 //! Eq. (7)–(8): run-up time of the fan at constant motor torque.
 
 use crate::PhysicsError;
+use crate::valid;
 
 fn check_accel_inputs(
     inertia_kgm2: f64,
@@ -9,34 +10,10 @@ fn check_accel_inputs(
     omega1_rad_s: f64,
     omega2_rad_s: f64,
 ) -> Result<(), PhysicsError> {
-    if !(inertia_kgm2.is_finite() && inertia_kgm2 > 0.0) {
-        return Err(PhysicsError::invalid(
-            "inertia_kgm2",
-            inertia_kgm2,
-            "a finite number > 0",
-        ));
-    }
-    if !(motor_torque_nm.is_finite() && motor_torque_nm > 0.0) {
-        return Err(PhysicsError::invalid(
-            "motor_torque_nm",
-            motor_torque_nm,
-            "a finite number > 0",
-        ));
-    }
-    if !(k.is_finite() && k >= 0.0) {
-        return Err(PhysicsError::invalid(
-            "k, N m s^2/rad^2",
-            k,
-            "a finite number >= 0",
-        ));
-    }
-    if !(omega1_rad_s.is_finite() && omega1_rad_s >= 0.0) {
-        return Err(PhysicsError::invalid(
-            "omega1_rad_s",
-            omega1_rad_s,
-            "a finite number >= 0",
-        ));
-    }
+    valid::positive("inertia_kgm2", inertia_kgm2)?;
+    valid::positive("motor_torque_nm", motor_torque_nm)?;
+    valid::non_negative("k, N m s^2/rad^2", k)?;
+    valid::non_negative("omega1_rad_s", omega1_rad_s)?;
     if !(omega2_rad_s.is_finite() && omega2_rad_s >= omega1_rad_s) {
         return Err(PhysicsError::invalid(
             "omega2_rad_s",

@@ -3,6 +3,7 @@
 use super::{FanDuty, FanLoad, accel_time_s, load_torque_nm};
 use crate::PhysicsError;
 use crate::duty::{self, Segment};
+use crate::valid;
 
 /// Eq. (6) applied to the fan: the load-torque cycle at speed set-point ω_sp, as three
 /// segments in this order:
@@ -28,13 +29,7 @@ pub fn duty_segments(
 ) -> Result<Vec<Segment>, PhysicsError> {
     load.validate()?;
     duty.validate()?;
-    if !(set_point_rad_s.is_finite() && set_point_rad_s > 0.0) {
-        return Err(PhysicsError::invalid(
-            "set_point_rad_s",
-            set_point_rad_s,
-            "a finite number > 0",
-        ));
-    }
+    valid::positive("set_point_rad_s", set_point_rad_s)?;
     let open_nm = load_torque_nm(load.k_open, set_point_rad_s);
     let damped_nm = load_torque_nm(load.k_damped, set_point_rad_s);
     let accel_nm = duty.accel_torque_factor * open_nm;

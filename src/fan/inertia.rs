@@ -2,6 +2,7 @@
 
 use super::FanGeometry;
 use crate::PhysicsError;
+use crate::valid;
 use std::f64::consts::PI;
 
 /// Eq. (9) of the paper: `J_tot = J_M + (ρπ/2)·(d·r_out⁴ + Σ lᵢ·(r_out⁴ − r_in,i⁴))`.
@@ -16,33 +17,14 @@ use std::f64::consts::PI;
 /// *Units.* m, kg/m³, kg·m² in; kg·m² out.
 pub fn inertia_kgm2(geometry: &FanGeometry) -> Result<f64, PhysicsError> {
     let g = geometry;
-    let non_negative = |quantity: String, v: f64| {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(PhysicsError::invalid(quantity, v, "a finite number >= 0"))
-        }
-    };
-    non_negative("motor_inertia_kgm2".into(), g.motor_inertia_kgm2)?;
-    non_negative("sheet_thickness_m".into(), g.sheet_thickness_m)?;
-    if !(g.steel_density_kg_m3.is_finite() && g.steel_density_kg_m3 > 0.0) {
-        return Err(PhysicsError::invalid(
-            "steel_density_kg_m3",
-            g.steel_density_kg_m3,
-            "a finite number > 0",
-        ));
-    }
-    if !(g.outer_radius_m.is_finite() && g.outer_radius_m > 0.0) {
-        return Err(PhysicsError::invalid(
-            "outer_radius_m",
-            g.outer_radius_m,
-            "a finite number > 0",
-        ));
-    }
+    valid::non_negative("motor_inertia_kgm2", g.motor_inertia_kgm2)?;
+    valid::non_negative("sheet_thickness_m", g.sheet_thickness_m)?;
+    valid::positive("steel_density_kg_m3", g.steel_density_kg_m3)?;
+    valid::positive("outer_radius_m", g.outer_radius_m)?;
     let r4 = g.outer_radius_m.powi(4);
     let mut volume_term = g.sheet_thickness_m * r4;
     for (i, ring) in g.rings.iter().enumerate() {
-        non_negative(format!("ring {i} length_m"), ring.length_m)?;
+        valid::non_negative(&format!("ring {i} length_m"), ring.length_m)?;
         if !(ring.inner_radius_m.is_finite()
             && ring.inner_radius_m >= 0.0
             && ring.inner_radius_m < g.outer_radius_m)

@@ -28,6 +28,7 @@ pub use speed_limit::{
 };
 
 use crate::PhysicsError;
+use crate::valid;
 
 /// The fan's aerodynamic load: the ventilation factors of eq. (5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,20 +71,8 @@ impl FanLoad {
 
     /// Checks that k₁ > 0 and k₂ ≥ 0 are finite.
     pub fn validate(&self) -> Result<(), PhysicsError> {
-        if !(self.k_open.is_finite() && self.k_open > 0.0) {
-            return Err(PhysicsError::invalid(
-                "k_open, N m s^2/rad^2",
-                self.k_open,
-                "a finite number > 0",
-            ));
-        }
-        if !(self.k_damped.is_finite() && self.k_damped >= 0.0) {
-            return Err(PhysicsError::invalid(
-                "k_damped, N m s^2/rad^2",
-                self.k_damped,
-                "a finite number >= 0",
-            ));
-        }
+        valid::positive("k_open, N m s^2/rad^2", self.k_open)?;
+        valid::non_negative("k_damped, N m s^2/rad^2", self.k_damped)?;
         Ok(())
     }
 }
@@ -131,13 +120,7 @@ impl FanDuty {
     /// Checks the period (> 0), the fractions (in [0, 1], fixed acceleration plus open ≤ 1) and
     /// the acceleration torque factor (> 1, otherwise the set-point is never reached, eq. 8).
     pub fn validate(&self) -> Result<(), PhysicsError> {
-        if !(self.period_s.is_finite() && self.period_s > 0.0) {
-            return Err(PhysicsError::invalid(
-                "period_s",
-                self.period_s,
-                "a finite number > 0",
-            ));
-        }
+        valid::positive("period_s", self.period_s)?;
         check_fraction("open_fraction", self.open_fraction)?;
         if !(self.accel_torque_factor.is_finite() && self.accel_torque_factor > 1.0) {
             return Err(PhysicsError::invalid(
@@ -175,20 +158,8 @@ fn check_fraction(quantity: &str, f: f64) -> Result<(), PhysicsError> {
 /// *Assumptions.* Purely quadratic load (fan affinity laws), no friction offset.
 /// *Units.* W and rad/s in, N·m·s²/rad² out.
 pub fn ventilation_factor(power_w: f64, speed_rad_s: f64) -> Result<f64, PhysicsError> {
-    if !(power_w.is_finite() && power_w > 0.0) {
-        return Err(PhysicsError::invalid(
-            "power_w",
-            power_w,
-            "a finite number > 0",
-        ));
-    }
-    if !(speed_rad_s.is_finite() && speed_rad_s > 0.0) {
-        return Err(PhysicsError::invalid(
-            "speed_rad_s",
-            speed_rad_s,
-            "a finite number > 0",
-        ));
-    }
+    valid::positive("power_w", power_w)?;
+    valid::positive("speed_rad_s", speed_rad_s)?;
     Ok(power_w / speed_rad_s.powi(3))
 }
 

@@ -5,6 +5,7 @@ use super::{FanDuty, FanLoad, accel_time_s, duty_segments, load_torque_nm, rms_t
 use crate::PhysicsError;
 use crate::duty::{self, Segment};
 use crate::optim::scalar::find_root;
+use crate::valid;
 
 /// Which continuous-torque limit set the allowed speed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,14 +23,6 @@ pub struct AllowedSpeed {
     pub speed_rad_s: f64,
     /// Which equation applied.
     pub regime: SpeedRegime,
-}
-
-fn positive(quantity: &'static str, v: f64) -> Result<(), PhysicsError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(PhysicsError::invalid(quantity, v, "a finite number > 0"))
-    }
 }
 
 fn require_fixed_accel(duty: &FanDuty) -> Result<(), PhysicsError> {
@@ -59,7 +52,7 @@ pub fn speed_constant(
     rated_speed_rad_s: f64,
 ) -> Result<f64, PhysicsError> {
     require_fixed_accel(duty)?;
-    positive("rated_speed_rad_s", rated_speed_rad_s)?;
+    valid::positive("rated_speed_rad_s", rated_speed_rad_s)?;
     let rated_fan_torque_nm = load_torque_nm(load.k_open, rated_speed_rad_s);
     let relative: Vec<Segment> = duty_segments(load, duty, rated_speed_rad_s, f64::NAN)?
         .iter()
@@ -84,7 +77,7 @@ pub fn n_max_rad_s(
     rated_torque_nm: f64,
     rated_speed_rad_s: f64,
 ) -> Result<f64, PhysicsError> {
-    positive("rated_torque_nm", rated_torque_nm)?;
+    valid::positive("rated_torque_nm", rated_torque_nm)?;
     Ok(speed_constant(load, duty, rated_speed_rad_s)? * rated_torque_nm.sqrt())
 }
 
@@ -102,8 +95,8 @@ pub fn n_max_field_weakening_rad_s(
     rated_speed_rad_s: f64,
     corner_speed_rad_s: f64,
 ) -> Result<f64, PhysicsError> {
-    positive("rated_torque_nm", rated_torque_nm)?;
-    positive("corner_speed_rad_s", corner_speed_rad_s)?;
+    valid::positive("rated_torque_nm", rated_torque_nm)?;
+    valid::positive("corner_speed_rad_s", corner_speed_rad_s)?;
     let c = speed_constant(load, duty, rated_speed_rad_s)?;
     Ok((c * c * rated_torque_nm * corner_speed_rad_s).cbrt())
 }
@@ -118,7 +111,7 @@ pub fn allowed_speed(
     rated_speed_rad_s: f64,
     corner_speed_rad_s: f64,
 ) -> Result<AllowedSpeed, PhysicsError> {
-    positive("corner_speed_rad_s", corner_speed_rad_s)?;
+    valid::positive("corner_speed_rad_s", corner_speed_rad_s)?;
     let below = n_max_rad_s(load, duty, rated_torque_nm, rated_speed_rad_s)?;
     if below <= corner_speed_rad_s {
         Ok(AllowedSpeed {
@@ -152,7 +145,7 @@ pub fn n_max_numeric_rad_s(
     rated_torque_nm: f64,
     inertia_kgm2: f64,
 ) -> Result<f64, PhysicsError> {
-    positive("rated_torque_nm", rated_torque_nm)?;
+    valid::positive("rated_torque_nm", rated_torque_nm)?;
     highest_speed(load, duty, inertia_kgm2, &|_| rated_torque_nm)
 }
 
@@ -167,8 +160,8 @@ pub fn n_max_field_weakening_numeric_rad_s(
     corner_speed_rad_s: f64,
     inertia_kgm2: f64,
 ) -> Result<f64, PhysicsError> {
-    positive("rated_torque_nm", rated_torque_nm)?;
-    positive("corner_speed_rad_s", corner_speed_rad_s)?;
+    valid::positive("rated_torque_nm", rated_torque_nm)?;
+    valid::positive("corner_speed_rad_s", corner_speed_rad_s)?;
     highest_speed(load, duty, inertia_kgm2, &|w| {
         rated_torque_nm * corner_speed_rad_s / w
     })
@@ -185,8 +178,8 @@ pub fn allowed_speed_numeric(
     corner_speed_rad_s: f64,
     inertia_kgm2: f64,
 ) -> Result<AllowedSpeed, PhysicsError> {
-    positive("rated_torque_nm", rated_torque_nm)?;
-    positive("corner_speed_rad_s", corner_speed_rad_s)?;
+    valid::positive("rated_torque_nm", rated_torque_nm)?;
+    valid::positive("corner_speed_rad_s", corner_speed_rad_s)?;
     let speed_rad_s = highest_speed(load, duty, inertia_kgm2, &|w| {
         rated_torque_nm * (corner_speed_rad_s / w).min(1.0)
     })?;
@@ -255,7 +248,7 @@ fn lowest_feasible_set_point(
     if duty.accel_fraction.is_some() {
         return Ok(1e-9);
     }
-    positive("inertia_kgm2", inertia_kgm2)?;
+    valid::positive("inertia_kgm2", inertia_kgm2)?;
     let spare_s = duty.period_s * (1.0 - duty.open_fraction);
     if spare_s <= 0.0 {
         return Err(PhysicsError::Unreachable(

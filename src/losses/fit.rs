@@ -11,10 +11,11 @@
 //! *Assumptions.* Unweighted least squares on the losses (not on the efficiencies): points at
 //! high power, where losses are large, weigh most. The map is at one winding temperature.
 
+use crate::valid;
 use nalgebra::{DMatrix, DVector};
 
 use super::map::{EfficiencyMap, MapError};
-use super::{COPPER_ALPHA_PER_K, COPPER_REF_TEMP_C, LossError, LossModel, check_finite};
+use super::{COPPER_ALPHA_PER_K, COPPER_REF_TEMP_C, LossError, LossModel};
 use crate::optim::qp;
 
 /// Names of the fitted coefficients, in column order (the last two only with inverter terms).
@@ -75,7 +76,7 @@ pub fn regressors(torque_nm: f64, speed_rad_s: f64, inverter_terms: bool) -> Vec
 /// *Errors.* Fewer points than coefficients; a coefficient column that is zero on every point;
 /// solver failure.
 pub fn fit_loss_model(map: &EfficiencyMap, options: &FitOptions) -> Result<LossFit, LossError> {
-    check_finite("map_winding_temp_c", options.map_winding_temp_c)?;
+    valid::finite("map_winding_temp_c", options.map_winding_temp_c)?;
     let n = if options.inverter_terms { 6 } else { 4 };
     let m = map.points.len();
     if m < n {

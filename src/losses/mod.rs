@@ -19,6 +19,7 @@ pub mod map;
 use crate::catalog::Motor;
 use crate::optim::OptimError;
 use crate::optim::scalar;
+use crate::valid;
 
 pub use fit::{FitOptions, LossFit, fit_loss_model};
 pub use map::{EfficiencyMap, MapError, MapPoint, MapProblem};
@@ -57,30 +58,6 @@ impl LossError {
             value,
             accepted,
         }
-    }
-}
-
-pub(crate) fn check_finite(quantity: &str, value: f64) -> Result<f64, LossError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(LossError::invalid(quantity, value, "a finite number"))
-    }
-}
-
-pub(crate) fn check_nonneg(quantity: &str, value: f64) -> Result<f64, LossError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(LossError::invalid(quantity, value, "a finite number >= 0"))
-    }
-}
-
-pub(crate) fn check_pos(quantity: &str, value: f64) -> Result<f64, LossError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(LossError::invalid(quantity, value, "a finite number > 0"))
     }
 }
 
@@ -154,13 +131,13 @@ impl LossBreakdown {
 impl LossModel {
     /// Validates that every coefficient is finite and ≥ 0.
     pub fn validate(&self) -> Result<(), LossError> {
-        check_nonneg("k_cu_w_per_nm2", self.k_cu_w_per_nm2)?;
-        check_nonneg("cu_alpha_per_k", self.cu_alpha_per_k)?;
-        check_nonneg("k_lin_w_s", self.k_lin_w_s)?;
-        check_nonneg("k_eddy_w_s2", self.k_eddy_w_s2)?;
-        check_nonneg("k_wind_w_s3", self.k_wind_w_s3)?;
-        check_nonneg("k_inv_w_per_nm", self.k_inv_w_per_nm)?;
-        check_nonneg("p_inv0_w", self.p_inv0_w)?;
+        valid::non_negative("k_cu_w_per_nm2", self.k_cu_w_per_nm2)?;
+        valid::non_negative("cu_alpha_per_k", self.cu_alpha_per_k)?;
+        valid::non_negative("k_lin_w_s", self.k_lin_w_s)?;
+        valid::non_negative("k_eddy_w_s2", self.k_eddy_w_s2)?;
+        valid::non_negative("k_wind_w_s3", self.k_wind_w_s3)?;
+        valid::non_negative("k_inv_w_per_nm", self.k_inv_w_per_nm)?;
+        valid::non_negative("p_inv0_w", self.p_inv0_w)?;
         Ok(())
     }
 
@@ -252,10 +229,10 @@ impl Default for LossSplit {
 impl LossSplit {
     /// Each share finite and ≥ 0, copper > 0, speed-dependent shares > 0 in sum, total 1 ± 1e-9.
     pub fn validate(&self) -> Result<(), LossError> {
-        check_pos("loss split copper", self.copper)?;
-        check_nonneg("loss split speed_linear", self.speed_linear)?;
-        check_nonneg("loss split eddy", self.eddy)?;
-        check_nonneg("loss split windage", self.windage)?;
+        valid::positive("loss split copper", self.copper)?;
+        valid::non_negative("loss split speed_linear", self.speed_linear)?;
+        valid::non_negative("loss split eddy", self.eddy)?;
+        valid::non_negative("loss split windage", self.windage)?;
         let speed = self.speed_linear + self.eddy + self.windage;
         if speed <= 0.0 {
             return Err(LossError::invalid(
@@ -338,12 +315,12 @@ impl LossModel {
             ));
         }
         let t_e = match settings.eval_winding_temp_c {
-            Some(t) => check_finite("eval_winding_temp_c", t)?,
+            Some(t) => valid::finite("eval_winding_temp_c", t)?,
             None => crate::thermal::rated_sink_temp_c(motor.cooling),
         };
-        let tc = check_pos("cont_torque_nm", motor.cont_torque_nm)?;
-        let wb = check_pos("base_speed_rad_s", motor.base_speed_rad_s)?;
-        let wmax = check_pos("max_speed_rad_s", motor.max_speed_rad_s)?.max(wb);
+        let tc = valid::positive("cont_torque_nm", motor.cont_torque_nm)?;
+        let wb = valid::positive("base_speed_rad_s", motor.base_speed_rad_s)?;
+        let wmax = valid::positive("max_speed_rad_s", motor.max_speed_rad_s)?.max(wb);
         let f = settings.split;
         // Unit-scale (L = 1) shape.
         let a = f.copper / (tc * tc);
@@ -482,7 +459,7 @@ pub fn mission_energy(
     winding_temp_c: f64,
 ) -> Result<MissionEnergy, LossError> {
     model.validate()?;
-    check_finite("winding_temp_c", winding_temp_c)?;
+    valid::finite("winding_temp_c", winding_temp_c)?;
     if points.len() < 2 {
         return Err(LossError::invalid(
             "number of operating points",
@@ -491,21 +468,12 @@ pub fn mission_energy(
         ));
     }
     for (i, p) in points.iter().enumerate() {
-        // The quantity's name is only formatted for the error: this loop runs over every
-        // sample of every design of a sweep.
-        for (name, value) in [
-            ("time_s", p.time_s),
-            ("torque_nm", p.torque_nm),
-            ("speed_rad_s", p.speed_rad_s),
-        ] {
-            if !value.is_finite() {
-                return Err(LossError::invalid(
-                    format!("point {i} {name}"),
-                    value,
-                    "a finite number",
-                ));
-            }
-        }
+        // This loop runs over every sample of every design of a sweep: the sample is named
+        // only on failure.
+        let of = |e: valid::InvalidValue| e.of(&format!("point {i}"));
+        valid::finite("time_s", p.time_s).map_err(of)?;
+        valid::finite("torque_nm", p.torque_nm).map_err(of)?;
+        valid::finite("speed_rad_s", p.speed_rad_s).map_err(of)?;
         if i > 0 && p.time_s <= points[i - 1].time_s {
             return Err(LossError::invalid(
                 format!("point {i} time_s"),
@@ -599,9 +567,9 @@ pub fn battery_size(
     specific_energy_wh_per_kg: f64,
     usable_dod: f64,
 ) -> Result<BatterySize, LossError> {
-    check_nonneg("zero_emission_h", zero_emission_h)?;
-    check_nonneg("dc_energy_per_hour_wh", dc_energy_per_hour_wh)?;
-    check_pos("specific_energy_wh_per_kg", specific_energy_wh_per_kg)?;
+    valid::non_negative("zero_emission_h", zero_emission_h)?;
+    valid::non_negative("dc_energy_per_hour_wh", dc_energy_per_hour_wh)?;
+    valid::positive("specific_energy_wh_per_kg", specific_energy_wh_per_kg)?;
     if !(usable_dod.is_finite() && usable_dod > 0.0 && usable_dod <= 1.0) {
         return Err(LossError::invalid(
             "usable_dod",

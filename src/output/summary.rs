@@ -432,7 +432,7 @@ impl Summary {
             },
         };
         let ratio_of = |o: &Outcome| crate::output::designs_csv::parameters(&o.spec).0;
-        let duties = study.sweep.fan_open_fractions.len() * study.sweep.fan_periods_s.len();
+        let duties = r.fan_duty_scenarios;
         let (fan_designs, fan_designs_feasible_in_every_duty) =
             r.sweep.fan_designs_over_duties(duties);
         let mut summary = Summary {

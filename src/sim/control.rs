@@ -4,7 +4,8 @@
 //! *Units.* Generic: the error is in the controlled variable's unit (rad/s for the fan,
 //! m/s for traction), the output in N·m. Time in s.
 
-use super::{SimError, check_positive};
+use super::SimError;
+use crate::valid;
 
 /// Gains of a parallel-form PI controller u = K_p·e + z, dz/dt = K_i·e (+ anti-windup term).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,9 +41,9 @@ impl PiGains {
         lag_s: f64,
         crossover_rad_s: f64,
     ) -> Result<PiGains, SimError> {
-        check_positive("inertia_kgm2", inertia_kgm2)?;
-        check_positive("lag_s", lag_s)?;
-        check_positive("crossover_rad_s", crossover_rad_s)?;
+        valid::positive("inertia_kgm2", inertia_kgm2)?;
+        valid::positive("lag_s", lag_s)?;
+        valid::positive("crossover_rad_s", crossover_rad_s)?;
         let a = 1.0 / (crossover_rad_s * lag_s);
         if a <= 1.0 {
             return Err(SimError::invalid(
@@ -65,9 +66,10 @@ impl PiGains {
     /// # Errors
     /// [`SimError::Invalid`] naming the bad gain.
     pub fn validate(&self) -> Result<(), SimError> {
-        check_positive("kp", self.kp)?;
-        super::check_non_negative("ki", self.ki)?;
-        check_positive("tracking_time_s", self.tracking_time_s)
+        valid::positive("kp", self.kp)?;
+        valid::non_negative("ki", self.ki)?;
+        valid::positive("tracking_time_s", self.tracking_time_s)?;
+        Ok(())
     }
 }
 

@@ -9,6 +9,7 @@
 
 use super::SimError;
 use super::integrator::Integrator;
+use crate::valid;
 
 /// What drives a run: values at time t, piecewise constant or linear between breakpoints.
 ///
@@ -205,9 +206,9 @@ where
     } = *span;
     let adaptive = if I::ADAPTIVE { adaptive } else { None };
     if let Some(tol) = adaptive {
-        super::check_positive("tolerance rel", tol.rel)?;
-        super::check_positive("tolerance abs", tol.abs)?;
-        super::check_positive("tolerance max_step_s", tol.max_step_s)?;
+        valid::positive("tolerance rel", tol.rel)?;
+        valid::positive("tolerance abs", tol.abs)?;
+        valid::positive("tolerance max_step_s", tol.max_step_s)?;
     }
     if !t_start_s.is_finite() {
         return Err(SimError::invalid(
@@ -223,7 +224,7 @@ where
             "a finite number > the start time",
         ));
     }
-    super::check_positive("step_s", step_s)?;
+    valid::positive("step_s", step_s)?;
     if (t_end_s - t_start_s) / step_s > MAX_STEPS {
         return Err(SimError::invalid(
             "step_s",
@@ -238,11 +239,6 @@ where
             "finite values",
         ));
     }
-    let error_exponent = -1.0 / f64::from(I::EMBEDDED_ORDER + 1);
-    // Below this error the controller's factor 0.9·err^(−1/(q+1)) exceeds the growth limit 5.
-    // Slightly below the exact threshold (0.9/5)^(q+1), so the clamp decides only where the
-    // power would have been clamped anyway: the steps are bit-identical to computing it.
-    let clamp_low_err = (0.9f64 / 5.0).powi(I::EMBEDDED_ORDER as i32 + 1) * (1.0 - 1e-12);
     let mut h_nom = match adaptive {
         Some(tol) => step_s.min(tol.max_step_s),
         None => step_s,
@@ -306,24 +302,7 @@ where
                     err = q;
                 }
             }
-            // Standard controller: h·0.9·err^(−1/(q+1)) with q the embedded order (1/5 for
-            // Dormand–Prince), growth within [0.2, 5]; a non-finite estimate shrinks the step.
-            let factor = if !err.is_finite() {
-                0.2
-            } else if err < clamp_low_err {
-                // 0.9·err^(−1/(q+1)) ≥ 5: the growth limit, without computing the power.
-                5.0
-            } else if err > 0.0 {
-                let shrink = match I::EMBEDDED_ORDER {
-                    // err^(−1/3) without the cost of a general power (a hot path for
-                    // order-3 methods with cheap steps).
-                    2 => 1.0 / err.cbrt(),
-                    _ => err.powf(error_exponent),
-                };
-                (0.9 * shrink).clamp(0.2, 5.0)
-            } else {
-                5.0
-            };
+            let factor = step_factor(err, I::EMBEDDED_ORDER);
             if err <= 1.0 {
                 // A step shortened to land on a boundary does not shrink the next one.
                 h_nom = (h_nom.max(h) * factor).min(tol.max_step_s);
@@ -375,9 +354,59 @@ where
     Ok(IntegrationStats { x_end: x, steps })
 }
 
+/// Standard step-size controller: the next step is h·0.9·err^(−1/(q+1)), with q the embedded
+/// order (1/5 for Dormand–Prince), growth within [0.2, 5]; a non-finite estimate shrinks the
+/// step.
+fn step_factor(err: f64, embedded_order: u32) -> f64 {
+    // Below this error 0.9·err^(−1/(q+1)) exceeds the growth limit: slightly below the exact
+    // threshold (0.9/5)^(q+1), so the shortcut is taken only where the power would have been
+    // clamped anyway, and the steps are bit-identical to computing it.
+    let clamp_low_err = (0.9f64 / 5.0).powi(embedded_order as i32 + 1) * (1.0 - 1e-12);
+    if !err.is_finite() {
+        0.2
+    } else if err < clamp_low_err {
+        5.0
+    } else {
+        let shrink = match embedded_order {
+            // err^(−1/3) without the cost of a general power (a hot path for order-3 methods
+            // with cheap steps).
+            2 => 1.0 / err.cbrt(),
+            q => err.powf(-1.0 / f64::from(q + 1)),
+        };
+        (0.9 * shrink).clamp(0.2, 5.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The controller against its formula 0.9·err^(−1/(q+1)) clamped to [0.2, 5], bit for
+    /// bit, on errors spread over 600 decades and packed around the clamp thresholds.
+    #[test]
+    fn step_factor_is_the_clamped_power_law_bit_for_bit() {
+        for q in [2u32, 3, 4] {
+            let reference = |err: f64| (0.9 * err.powf(-1.0 / f64::from(q + 1))).clamp(0.2, 5.0);
+            let low = (0.9f64 / 5.0).powi(q as i32 + 1);
+            let high = (0.9f64 / 0.2).powi(q as i32 + 1);
+            let mut errs: Vec<f64> = (-3000..=300).map(|k| 10f64.powf(k as f64 / 10.0)).collect();
+            for t in [low, high, 1.0] {
+                errs.extend((-2000..=2000).map(|k| t * (1.0 + k as f64 * 1e-15)));
+            }
+            for err in errs.into_iter().filter(|e| *e > 0.0 && e.is_finite()) {
+                let (got, want) = (step_factor(err, q), reference(err));
+                if q == 2 {
+                    // cbrt and powf(−1/3) may differ in the last bit.
+                    assert!((got - want).abs() <= 4.0 * f64::EPSILON * want, "{err}");
+                } else {
+                    assert_eq!(got.to_bits(), want.to_bits(), "q = {q}, err = {err}");
+                }
+            }
+            assert_eq!(step_factor(0.0, q).to_bits(), 5f64.to_bits());
+            assert_eq!(step_factor(f64::NAN, q).to_bits(), 0.2f64.to_bits());
+            assert_eq!(step_factor(f64::INFINITY, q).to_bits(), 0.2f64.to_bits());
+        }
+    }
 
     #[test]
     fn cursor_left_and_right_limits() {

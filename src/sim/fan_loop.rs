@@ -19,13 +19,14 @@
 //!
 //! *Units.* SI inside; rpm and kW only in [`FanTraceRow`].
 
+use crate::valid;
 use serde::Serialize;
 
 use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
 use super::control::{FirstOrderLag, PiController, PiGains};
 use super::engine::{LoadCycle, PieceCursor, RunSpan, System, Tolerance, integrate};
 use super::integrator::{Integrator, Rk4};
-use super::{SimError, check_positive, default_step_s};
+use super::{SimError, default_step_s};
 use crate::envelope::Envelope;
 use crate::fan::{FanDuty, FanLoad, accel_time_s};
 use crate::units::{rad_s_to_rpm, rpm_to_rad_s, w_to_kw};
@@ -143,9 +144,9 @@ impl FanLoopParams {
     /// # Errors
     /// [`SimError::Invalid`] naming the first bad field.
     pub fn validate(&self) -> Result<(), SimError> {
-        check_positive("k_open", self.load.k_open)?;
-        check_positive("k_damped", self.load.k_damped)?;
-        check_positive("period_s", self.duty.period_s)?;
+        valid::positive("k_open", self.load.k_open)?;
+        valid::positive("k_damped", self.load.k_damped)?;
+        valid::positive("period_s", self.duty.period_s)?;
         let f = self.duty.open_fraction;
         if !(f.is_finite() && (0.0..=1.0).contains(&f)) {
             return Err(SimError::invalid(
@@ -154,15 +155,15 @@ impl FanLoopParams {
                 "a fraction in [0, 1]",
             ));
         }
-        check_positive("inertia_kgm2", self.inertia_kgm2)?;
-        check_positive("speed_setpoint_rad_s", self.speed_setpoint_rad_s)?;
-        check_positive("lag tau_s", self.lag.tau_s)?;
+        valid::positive("inertia_kgm2", self.inertia_kgm2)?;
+        valid::positive("speed_setpoint_rad_s", self.speed_setpoint_rad_s)?;
+        valid::positive("lag tau_s", self.lag.tau_s)?;
         self.controller.gains.validate()?;
         if let Some(t) = self.torque_limit.fixed_nm {
-            check_positive("torque_limit fixed_nm", t)?;
+            valid::positive("torque_limit fixed_nm", t)?;
         }
         if let Some(s) = self.startup_s {
-            check_positive("startup_s", s)?;
+            valid::positive("startup_s", s)?;
         }
         Ok(())
     }
@@ -440,7 +441,7 @@ pub fn run_fan_with<I: Integrator>(
     let startup_s = params.startup_duration_s()?;
     let end_s = startup_s + f64::from(params.periods) * params.duty.period_s;
     let step_s = options.step_s.unwrap_or_else(|| params.default_step_s());
-    check_positive("step_s", step_s)?;
+    valid::positive("step_s", step_s)?;
     let from_s = options.window_from_s.unwrap_or(0.0);
     if !(from_s.is_finite() && from_s >= 0.0 && from_s < end_s) {
         return Err(SimError::invalid(

@@ -190,21 +190,3 @@ impl SimError {
         }
     }
 }
-
-/// `Ok(())` if `value` is finite and > 0, else [`SimError::Invalid`].
-pub(crate) fn check_positive(quantity: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::invalid(quantity, value, "a finite number > 0"))
-    }
-}
-
-/// `Ok(())` if `value` is finite and ≥ 0, else [`SimError::Invalid`].
-pub(crate) fn check_non_negative(quantity: &str, value: f64) -> Result<(), SimError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::invalid(quantity, value, "a finite number >= 0"))
-    }
-}

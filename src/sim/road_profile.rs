@@ -8,6 +8,7 @@
 //! *Units.* Time in s, speed in m/s inside (km/h only in the CSV column `speed_kmh` and in
 //! [`RandomRoadSettings::speed_kmh`]), grade in percent (rise/run × 100).
 
+use crate::valid;
 use std::path::Path;
 
 use rand::SeedableRng;
@@ -15,7 +16,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use super::engine::{LoadCycle, PieceCursor};
-use super::{CsvRowError, SimError, check_positive};
+use super::{CsvRowError, SimError};
 use crate::units::kmh_to_m_s;
 
 /// One road-grade band of Table 2: grades in [lo, hi] % for a fraction of the mission time.
@@ -86,10 +87,10 @@ impl RandomRoadSettings {
     /// # Errors
     /// [`SimError::Invalid`] naming the first bad field.
     pub fn validate(&self) -> Result<(), SimError> {
-        check_positive("mission_s", self.mission_s)?;
-        check_positive("change_interval_s", self.change_interval_s)?;
-        check_positive("max_rate_pct_s", self.max_rate_pct_s)?;
-        super::check_non_negative("speed_kmh", self.speed_kmh)?;
+        valid::positive("mission_s", self.mission_s)?;
+        valid::positive("change_interval_s", self.change_interval_s)?;
+        valid::positive("max_rate_pct_s", self.max_rate_pct_s)?;
+        valid::non_negative("speed_kmh", self.speed_kmh)?;
         if self.bands.is_empty() {
             return Err(SimError::invalid(
                 "number of bands",

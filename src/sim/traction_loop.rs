@@ -43,6 +43,7 @@
 //!
 //! *Units.* SI inside; km/h, min⁻¹ and kW only in [`TractionTraceRow`].
 
+use crate::valid;
 use serde::Serialize;
 
 use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
@@ -50,7 +51,7 @@ use super::control::{FirstOrderLag, PiController, PiGains};
 use super::engine::{LoadCycle, RunSpan, System, Tolerance, integrate};
 use super::integrator::{Integrator, Ros34Pw2};
 use super::road_profile::{RoadPoint, RoadProfile};
-use super::{SimError, check_non_negative, check_positive, default_step_s};
+use super::{SimError, default_step_s};
 use crate::catalog::Motor;
 use crate::envelope::Envelope;
 use crate::traction::{
@@ -147,7 +148,7 @@ impl TractionLoopParams {
         lag_s: f64,
         so_ratio: f64,
     ) -> Result<PiGains, SimError> {
-        check_positive("lag_s", lag_s)?;
+        valid::positive("lag_s", lag_s)?;
         if !(so_ratio.is_finite() && so_ratio > 1.0) {
             return Err(SimError::invalid(
                 "so_ratio",
@@ -207,9 +208,9 @@ impl TractionLoopParams {
     pub fn validate(&self) -> Result<(), SimError> {
         equivalent_mass_kg(&self.vehicle, &self.gearbox, self.motor_inertia_kgm2)?;
         let e = &self.torque_limit;
-        check_positive("torque_limit torque_nm", e.torque_nm)?;
-        check_positive("torque_limit corner_speed_rad_s", e.corner_speed_rad_s)?;
-        check_positive("torque_limit max_speed_rad_s", e.max_speed_rad_s)?;
+        valid::positive("torque_limit torque_nm", e.torque_nm)?;
+        valid::positive("torque_limit corner_speed_rad_s", e.corner_speed_rad_s)?;
+        valid::positive("torque_limit max_speed_rad_s", e.max_speed_rad_s)?;
         if self.cont_torque_nm.is_nan() || self.cont_torque_nm <= 0.0 {
             return Err(SimError::invalid(
                 "cont_torque_nm",
@@ -217,7 +218,7 @@ impl TractionLoopParams {
                 "a number > 0 (may be infinite)",
             ));
         }
-        check_positive("lag tau_s", self.lag.tau_s)?;
+        valid::positive("lag tau_s", self.lag.tau_s)?;
         self.controller.gains.validate()?;
         if self.max_brake_force_n.is_nan() || self.max_brake_force_n < 0.0 {
             return Err(SimError::invalid(
@@ -226,7 +227,8 @@ impl TractionLoopParams {
                 "a number >= 0 (may be infinite)",
             ));
         }
-        check_positive("standstill_speed_m_s", self.standstill_speed_m_s)
+        valid::positive("standstill_speed_m_s", self.standstill_speed_m_s)?;
+        Ok(())
     }
 
     /// τ_min = min(τ, J_v/K_p, T_t): the current-loop lag, the inverse speed-loop crossover
@@ -601,7 +603,7 @@ pub fn run_traction_with<I: Integrator>(
         }
     };
     let step_s = options.step_s.unwrap_or_else(|| params.default_step_s());
-    check_positive("step_s", step_s)?;
+    valid::positive("step_s", step_s)?;
     let from_s = options.window_from_s.unwrap_or(t0);
     if !(from_s.is_finite() && from_s >= t0 && from_s < t_end) {
         return Err(SimError::invalid(
@@ -615,7 +617,7 @@ pub fn run_traction_with<I: Integrator>(
         return Err(SimError::invalid("settle_s", settle_s, "a time, s"));
     }
     let v0 = options.initial_speed_m_s.unwrap_or(0.0);
-    check_non_negative("initial_speed_m_s", v0)?;
+    valid::non_negative("initial_speed_m_s", v0)?;
 
     let veh = params.vehicle;
     let m_eq_kg = equivalent_mass_kg(&veh, &params.gearbox, params.motor_inertia_kgm2)?;

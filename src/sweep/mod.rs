@@ -109,12 +109,17 @@ fn add_to_front(f: &mut Vec<(Point<usize>, Outcome)>, p: Point<usize>, o: &Outco
     f.sort_by(|x, y| x.0.a.total_cmp(&y.0.a).then(x.0.key.cmp(&y.0.key)));
 }
 
-fn point_of(o: &Outcome) -> Point<usize> {
-    Point {
-        a: o.metrics.set_mass_kg,
-        b: o.metrics.energy_dc_kwh,
-        key: o.id,
+/// Adds a feasible outcome to a front and (bounded) to the points of the picture.
+fn add_feasible(
+    front: &mut Vec<(Point<usize>, Outcome)>,
+    points: &mut Vec<(f64, f64)>,
+    o: &Outcome,
+) {
+    let (a, b) = (o.metrics.set_mass_kg, o.metrics.energy_dc_kwh);
+    if points.len() < MAX_PLOTTED_PER_DRIVE {
+        points.push((a, b));
     }
+    add_to_front(front, Point { a, b, key: o.id }, o);
 }
 
 impl SweepResult {
@@ -131,11 +136,15 @@ impl SweepResult {
     /// Fan designs (motor × set-point) with all their `duties` scenarios evaluated, and of
     /// them those feasible in every one (the open design counts once its rows are complete).
     pub fn fan_designs_over_duties(&self, duties: usize) -> (usize, usize) {
-        let mut s = self.clone();
-        s.close_fan_design();
-        s.fan_designs
+        let (mut n, mut ok) = self
+            .fan_designs
             .get(&duties)
-            .map_or((0, 0), |f| (f.designs, f.feasible))
+            .map_or((0, 0), |f| (f.designs, f.feasible));
+        if let Some(g) = self.fan_open.as_ref().filter(|g| g.scenarios == duties) {
+            n += 1;
+            ok += usize::from(g.feasible == duties);
+        }
+        (n, ok)
     }
 
     /// The sweep as the drive sets see it: the fan's front and feasible points are over fan
@@ -163,11 +172,7 @@ impl SweepResult {
         }
         f.feasible += 1;
         if let Some(o) = &g.governing {
-            if f.points.len() < MAX_PLOTTED_PER_DRIVE {
-                f.points
-                    .push((o.metrics.set_mass_kg, o.metrics.energy_dc_kwh));
-            }
-            add_to_front(&mut f.front, point_of(o), o);
+            add_feasible(&mut f.front, &mut f.points, o);
         }
     }
 
@@ -214,10 +219,7 @@ impl SweepResult {
             return;
         }
         c.feasible += 1;
-        if self.feasible_points[k].len() < MAX_PLOTTED_PER_DRIVE {
-            self.feasible_points[k].push((o.metrics.set_mass_kg, o.metrics.energy_dc_kwh));
-        }
-        add_to_front(&mut self.fronts[k], point_of(o), o);
+        add_feasible(&mut self.fronts[k], &mut self.feasible_points[k], o);
         if o.spec.drive() == Drive::Traction {
             match self
                 .best_traction_per_motor

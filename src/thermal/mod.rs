@@ -31,6 +31,7 @@ mod consistency;
 
 pub use consistency::{PeakConsistency, peak_consistency};
 
+use crate::valid;
 use nalgebra::{Matrix2, Matrix3, Vector2};
 
 use crate::catalog::{Cooling, Motor};
@@ -90,22 +91,6 @@ fn invalid(quantity: impl Into<String>, value: f64, accepted: &'static str) -> T
     }
 }
 
-fn check_pos(q: &str, v: f64) -> Result<f64, ThermalError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(invalid(q, v, "a finite number > 0"))
-    }
-}
-
-fn check_finite(q: &str, v: f64) -> Result<f64, ThermalError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(invalid(q, v, "a finite number"))
-    }
-}
-
 /// Parameters of the two-node network.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ThermalParams {
@@ -126,12 +111,12 @@ pub struct ThermalParams {
 impl ThermalParams {
     /// Every capacity and conductance finite and > 0; limit above the sink.
     pub fn validate(&self) -> Result<(), ThermalError> {
-        check_pos("c_winding_j_per_k", self.c_winding_j_per_k)?;
-        check_pos("c_housing_j_per_k", self.c_housing_j_per_k)?;
-        check_pos("g_wh_w_per_k", self.g_wh_w_per_k)?;
-        check_pos("g_hs_w_per_k", self.g_hs_w_per_k)?;
-        check_finite("sink_temp_c", self.sink_temp_c)?;
-        check_finite("limit_c", self.limit_c)?;
+        valid::positive("c_winding_j_per_k", self.c_winding_j_per_k)?;
+        valid::positive("c_housing_j_per_k", self.c_housing_j_per_k)?;
+        valid::positive("g_wh_w_per_k", self.g_wh_w_per_k)?;
+        valid::positive("g_hs_w_per_k", self.g_hs_w_per_k)?;
+        valid::finite("sink_temp_c", self.sink_temp_c)?;
+        valid::finite("limit_c", self.limit_c)?;
         if self.limit_c <= self.sink_temp_c {
             return Err(invalid(
                 "limit_c",
@@ -332,7 +317,7 @@ impl ThermalModel {
     ) -> Result<ThermalModel, ThermalError> {
         losses.validate()?;
         let sink_c = match settings.sink_temp_c {
-            Some(t) => check_finite("sink_temp_c", t)?,
+            Some(t) => valid::finite("sink_temp_c", t)?,
             None => rated_sink_temp_c(motor.cooling),
         };
         let f = settings
@@ -341,7 +326,7 @@ impl ThermalModel {
         if !(f.is_finite() && f > 0.0 && f < 1.0) {
             return Err(invalid("winding_drop_fraction", f, "a fraction in (0, 1)"));
         }
-        let c_spec = check_pos(
+        let c_spec = valid::positive(
             "housing_specific_heat_j_per_kg_k",
             settings.housing_specific_heat_j_per_kg_k,
         )?;
@@ -354,10 +339,10 @@ impl ThermalModel {
                 "above the sink temperature",
             ));
         }
-        let tau = check_pos("thermal_time_const_s", motor.thermal_time_const_s)?;
-        let mass = check_pos("mass_kg", motor.mass_kg)?;
+        let tau = valid::positive("thermal_time_const_s", motor.thermal_time_const_s)?;
+        let mass = valid::positive("mass_kg", motor.mass_kg)?;
         let rated = losses.losses(motor.cont_torque_nm, motor.base_speed_rad_s, limit_c);
-        let p_cu = check_pos("rated copper loss (W)", rated.copper_w)?;
+        let p_cu = valid::positive("rated copper loss (W)", rated.copper_w)?;
         let p_st = rated.stator_w();
         let g_wh = p_cu / (f * dt_k);
         let g_hs = (p_cu + p_st) / ((1.0 - f) * dt_k);
@@ -406,8 +391,8 @@ impl ThermalModel {
         torque_nm: f64,
         speed_rad_s: f64,
     ) -> Result<Option<NodeTemps>, ThermalError> {
-        check_finite("torque_nm", torque_nm)?;
-        check_finite("speed_rad_s", speed_rad_s)?;
+        valid::finite("torque_nm", torque_nm)?;
+        valid::finite("speed_rad_s", speed_rad_s)?;
         let (a, b) = self.system(torque_nm, speed_rad_s);
         // 2×2 Hurwitz: trace < 0 and det > 0.
         if !(a.trace() < 0.0 && a.determinant() > 0.0) {
@@ -453,13 +438,11 @@ impl ThermalModel {
         speed_rad_s: f64,
         t_s: f64,
     ) -> Result<NodeTemps, ThermalError> {
-        check_finite("start winding_c", start.winding_c)?;
-        check_finite("start housing_c", start.housing_c)?;
-        check_finite("torque_nm", torque_nm)?;
-        check_finite("speed_rad_s", speed_rad_s)?;
-        if !(t_s.is_finite() && t_s >= 0.0) {
-            return Err(invalid("t_s", t_s, "a finite number >= 0"));
-        }
+        valid::finite("start winding_c", start.winding_c)?;
+        valid::finite("start housing_c", start.housing_c)?;
+        valid::finite("torque_nm", torque_nm)?;
+        valid::finite("speed_rad_s", speed_rad_s)?;
+        valid::non_negative("t_s", t_s)?;
         let (a, b) = self.system(torque_nm, speed_rad_s);
         let (phi, gam) = zoh(&a, &b, t_s);
         Ok(self.temps(&(phi * self.rise(&start) + gam)))
@@ -475,8 +458,8 @@ impl ThermalModel {
         samples_per_segment: usize,
     ) -> Result<Trace, ThermalError> {
         check_segments(segments)?;
-        check_finite("start winding_c", start.winding_c)?;
-        check_finite("start housing_c", start.housing_c)?;
+        valid::finite("start winding_c", start.winding_c)?;
+        valid::finite("start housing_c", start.housing_c)?;
         let mut x = self.rise(&start);
         let mut time = 0.0;
         let mut peak = (x[0], 0.0);
@@ -587,7 +570,7 @@ impl ThermalModel {
         max_cycles: usize,
     ) -> Result<Repetition, ThermalError> {
         check_segments(segments)?;
-        check_pos("tol_k", tol_k)?;
+        valid::positive("tol_k", tol_k)?;
         let mut s = start;
         let mut last_change_k = f64::INFINITY;
         let mut cycles = 0;
@@ -649,15 +632,11 @@ impl ThermalModel {
 fn check_segments(segments: &[LoadSegment]) -> Result<(), ThermalError> {
     let mut total = 0.0;
     for (i, s) in segments.iter().enumerate() {
-        if !(s.duration_s.is_finite() && s.duration_s >= 0.0) {
-            return Err(invalid(
-                format!("segment {i} duration_s"),
-                s.duration_s,
-                "a finite number >= 0",
-            ));
-        }
-        check_finite(&format!("segment {i} torque_nm"), s.torque_nm)?;
-        check_finite(&format!("segment {i} speed_rad_s"), s.speed_rad_s)?;
+        // Every design's thermal check runs this: the segment is named only on failure.
+        let of = |e: valid::InvalidValue| e.of(&format!("segment {i}"));
+        valid::non_negative("duration_s", s.duration_s).map_err(of)?;
+        valid::finite("torque_nm", s.torque_nm).map_err(of)?;
+        valid::finite("speed_rad_s", s.speed_rad_s).map_err(of)?;
         total += s.duration_s;
     }
     if total > 0.0 {

@@ -3,6 +3,7 @@
 use super::Gearbox;
 use super::validate;
 use crate::PhysicsError;
+use crate::valid;
 
 /// Eq. (2) of the paper, extended to regeneration: wheel force from motor torque.
 ///
@@ -21,9 +22,9 @@ pub fn traction_force_n(
     gearbox: &Gearbox,
     wheel_radius_m: f64,
 ) -> Result<f64, PhysicsError> {
-    validate::finite("motor_torque_nm", motor_torque_nm)?;
+    valid::finite("motor_torque_nm", motor_torque_nm)?;
     validate::gearbox(gearbox)?;
-    validate::positive("wheel_radius_m", wheel_radius_m)?;
+    valid::positive("wheel_radius_m", wheel_radius_m)?;
     Ok(ForceMap::new(gearbox, wheel_radius_m).force_n(motor_torque_nm))
 }
 
@@ -82,9 +83,9 @@ pub fn motor_torque_for_force_nm(
     gearbox: &Gearbox,
     wheel_radius_m: f64,
 ) -> Result<f64, PhysicsError> {
-    validate::finite("force_n", force_n)?;
+    valid::finite("force_n", force_n)?;
     validate::gearbox(gearbox)?;
-    validate::positive("wheel_radius_m", wheel_radius_m)?;
+    valid::positive("wheel_radius_m", wheel_radius_m)?;
     let ideal_nm = force_n * wheel_radius_m / gearbox.ratio;
     Ok(if force_n >= 0.0 {
         ideal_nm / gearbox.efficiency

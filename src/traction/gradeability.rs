@@ -15,6 +15,7 @@
 //! `−F_t·(F_t + 2F_ad) − F_ad²`, i.e. `(F_t + F_ad)²` — a sign error that overstates the
 //! gradeability (see `paper_eq3_as_printed_rad` and its tests).
 
+use crate::valid;
 use std::f64::consts::FRAC_PI_2;
 
 use super::force::traction_force_n;
@@ -33,8 +34,8 @@ fn net_force_n(
     speed_m_s: f64,
 ) -> Result<f64, PhysicsError> {
     validate::vehicle(vehicle)?;
-    validate::finite("traction_force_n", traction_force_n)?;
-    validate::non_negative("speed_m_s", speed_m_s)?;
+    valid::finite("traction_force_n", traction_force_n)?;
+    valid::non_negative("speed_m_s", speed_m_s)?;
     let net_n = traction_force_n - aero_unchecked(vehicle, speed_m_s);
     let w = vehicle.weight_n();
     let max_n = w * vehicle.c_rr.hypot(1.0);
@@ -154,7 +155,7 @@ pub fn gradeability_envelope_rad(
     validate::vehicle(vehicle)?;
     validate::gearbox(gearbox)?;
     validate::envelope("envelope", envelope)?;
-    validate::non_negative("speed_m_s", speed_m_s)?;
+    valid::non_negative("speed_m_s", speed_m_s)?;
     let motor_speed_rad_s = speed_m_s * gearbox.ratio / vehicle.wheel_radius_m;
     if motor_speed_rad_s > envelope.max_speed_rad_s {
         return Err(PhysicsError::Unreachable(format!(

@@ -19,6 +19,7 @@ use super::validate;
 use super::{Requirements, Vehicle};
 use crate::PhysicsError;
 use crate::envelope::Envelope;
+use crate::valid;
 
 /// Which constraint sets an end of the usable ratio range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -178,8 +179,8 @@ pub fn usable_ratio_range(
         ),
     ];
     if let Some((min, max)) = gearbox_range {
-        validate::positive("gearbox_range min", min)?;
-        validate::positive("gearbox_range max", max)?;
+        valid::positive("gearbox_range min", min)?;
+        valid::positive("gearbox_range max", max)?;
         if min > max {
             return Err(PhysicsError::invalid(
                 "gearbox_range min",

@@ -2,10 +2,10 @@
 
 use super::force::motor_torque_for_force_nm;
 use super::road_load::road_load;
-use super::validate;
 use super::{Gearbox, Vehicle};
 use crate::PhysicsError;
 use crate::units::{grade_pct_to_rad, kmh_to_m_s};
+use crate::valid;
 
 /// Largest number of points a series may have.
 const MAX_POINTS: usize = 1_000_000;
@@ -33,7 +33,7 @@ pub fn required_motor_torque_nm(
     accel_m_s2: f64,
 ) -> Result<f64, PhysicsError> {
     let load = road_load(vehicle, gearbox, 0.0, speed_m_s, grade_rad, accel_m_s2)?;
-    validate::non_negative("motor_inertia_kgm2", motor_inertia_kgm2)?;
+    valid::non_negative("motor_inertia_kgm2", motor_inertia_kgm2)?;
     let r = vehicle.wheel_radius_m;
     let wheel_side_nm = motor_torque_for_force_nm(load.total_n(), gearbox, r)?;
     let rotor_nm = motor_inertia_kgm2 * gearbox.ratio / r * accel_m_s2;
@@ -69,8 +69,8 @@ pub struct SpeedTorqueCurve {
 
 /// `0, step, 2·step, …` up to `max`, with `max` appended when it is not on the grid.
 fn grid(what: &str, max: f64, step: f64) -> Result<Vec<f64>, PhysicsError> {
-    validate::non_negative(&format!("{what} max"), max)?;
-    validate::positive(&format!("{what} step"), step)?;
+    valid::non_negative(&format!("{what} max"), max)?;
+    valid::positive(&format!("{what} step"), step)?;
     let n = (max / step * (1.0 + 1e-12)).floor();
     if n >= MAX_POINTS as f64 {
         return Err(PhysicsError::invalid(
@@ -142,7 +142,7 @@ pub fn torque_vs_speed(
     grades_pct
         .iter()
         .map(|&grade_pct| {
-            validate::finite("grade_pct", grade_pct)?;
+            valid::finite("grade_pct", grade_pct)?;
             let grade_rad = grade_pct_to_rad(grade_pct);
             let points = speeds_kmh
                 .iter()

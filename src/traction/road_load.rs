@@ -4,6 +4,7 @@
 use super::validate;
 use super::{Gearbox, Vehicle};
 use crate::PhysicsError;
+use crate::valid;
 
 /// The four terms of the road load, eq. (1), as forces at the tyre–road contact, N.
 ///
@@ -35,7 +36,7 @@ impl RoadLoad {
 /// *Units.* m/s in, N out.
 pub fn aero_drag_n(vehicle: &Vehicle, speed_m_s: f64) -> Result<f64, PhysicsError> {
     validate::vehicle(vehicle)?;
-    validate::finite("speed_m_s", speed_m_s)?;
+    valid::finite("speed_m_s", speed_m_s)?;
     Ok(aero_unchecked(vehicle, speed_m_s))
 }
 
@@ -67,7 +68,7 @@ pub fn equivalent_mass_kg(
 ) -> Result<f64, PhysicsError> {
     validate::vehicle(vehicle)?;
     validate::gearbox(gearbox)?;
-    validate::non_negative("motor_inertia_kgm2", motor_inertia_kgm2)?;
+    valid::non_negative("motor_inertia_kgm2", motor_inertia_kgm2)?;
     let r2 = vehicle.wheel_radius_m * vehicle.wheel_radius_m;
     Ok(vehicle.mass_kg
         + vehicle.wheels_inertia_kgm2 / r2
@@ -93,9 +94,9 @@ pub fn road_load(
     grade_rad: f64,
     accel_m_s2: f64,
 ) -> Result<RoadLoad, PhysicsError> {
-    validate::finite("speed_m_s", speed_m_s)?;
+    valid::finite("speed_m_s", speed_m_s)?;
     validate::road_angle("grade_rad", grade_rad)?;
-    validate::finite("accel_m_s2", accel_m_s2)?;
+    valid::finite("accel_m_s2", accel_m_s2)?;
     let m_eq = equivalent_mass_kg(vehicle, gearbox, motor_inertia_kgm2)?;
     let direction = if speed_m_s < 0.0 { -1.0 } else { 1.0 };
     Ok(RoadLoadModel::new(vehicle, m_eq).at(

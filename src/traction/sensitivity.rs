@@ -2,11 +2,11 @@
 //! the rolling-resistance coefficient and the gearbox efficiency.
 
 use super::gradeability::gradeability_envelope_rad;
-use super::validate;
 use super::{Gearbox, Vehicle};
 use crate::PhysicsError;
 use crate::envelope::Envelope;
 use crate::units::rad_to_grade_pct;
+use crate::valid;
 
 /// One cell of the c_rr × η_gbx table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +37,7 @@ pub fn sensitivity(
     c_rr_values: &[f64],
     efficiencies: &[f64],
 ) -> Result<Vec<SensitivityCell>, PhysicsError> {
-    validate::positive("gear ratio", ratio)?;
+    valid::positive("gear ratio", ratio)?;
     let mut cells = Vec::with_capacity(c_rr_values.len() * efficiencies.len());
     for &c_rr in c_rr_values {
         let v = Vehicle { c_rr, ..*vehicle };

@@ -1,0 +1,117 @@
+//! Domain checks of single input numbers, shared by every layer. Each returns the value, or an
+//! [`InvalidValue`] naming the quantity (with its unit), the bad value and what is accepted;
+//! every layer's error enum takes it into its own `Invalid` variant by `From`, so `?` works in
+//! any layer.
+
+/// A number outside the range a model accepts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InvalidValue {
+    /// Which parameter (with its unit).
+    pub quantity: String,
+    /// The bad value.
+    pub value: f64,
+    /// What is accepted.
+    pub accepted: &'static str,
+}
+
+impl InvalidValue {
+    /// The same error with the quantity named inside `element` (e.g. `"segment 3"`). Meant for
+    /// `.map_err(|e| e.of(&format!(…)))` in loops over every sample or segment of a run, so the
+    /// element's name is formatted only on failure.
+    pub fn of(mut self, element: &str) -> InvalidValue {
+        self.quantity = format!("{element} {}", self.quantity);
+        self
+    }
+}
+
+fn check(
+    quantity: &str,
+    value: f64,
+    ok: bool,
+    accepted: &'static str,
+) -> Result<f64, InvalidValue> {
+    if ok {
+        Ok(value)
+    } else {
+        Err(InvalidValue {
+            quantity: quantity.to_string(),
+            value,
+            accepted,
+        })
+    }
+}
+
+/// `value` if it is finite.
+pub(crate) fn finite(quantity: &str, value: f64) -> Result<f64, InvalidValue> {
+    check(quantity, value, value.is_finite(), "a finite number")
+}
+
+/// `value` if it is finite and > 0.
+pub(crate) fn positive(quantity: &str, value: f64) -> Result<f64, InvalidValue> {
+    check(
+        quantity,
+        value,
+        value.is_finite() && value > 0.0,
+        "a finite number > 0",
+    )
+}
+
+/// `value` if it is finite and ≥ 0.
+pub(crate) fn non_negative(quantity: &str, value: f64) -> Result<f64, InvalidValue> {
+    check(
+        quantity,
+        value,
+        value.is_finite() && value >= 0.0,
+        "a finite number >= 0",
+    )
+}
+
+/// `From<InvalidValue>` into the `Invalid { quantity, value, accepted }` variant of each
+/// layer's error enum.
+macro_rules! into_invalid_variant {
+    ($($error:ty),* $(,)?) => {
+        $(impl From<InvalidValue> for $error {
+            fn from(e: InvalidValue) -> Self {
+                Self::Invalid {
+                    quantity: e.quantity,
+                    value: e.value,
+                    accepted: e.accepted,
+                }
+            }
+        })*
+    };
+}
+
+into_invalid_variant!(
+    crate::PhysicsError,
+    crate::losses::LossError,
+    crate::thermal::ThermalError,
+    crate::sim::SimError,
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_check_names_the_quantity_the_value_and_the_range() {
+        assert_eq!(finite("t_s", 1.5), Ok(1.5));
+        assert_eq!(positive("m_kg", 2.0), Ok(2.0));
+        assert_eq!(non_negative("c_d", 0.0), Ok(0.0));
+        let e = positive("mass_kg", 0.0).unwrap_err();
+        assert_eq!(
+            (e.quantity.as_str(), e.accepted),
+            ("mass_kg", "a finite number > 0")
+        );
+        assert!(finite("x", f64::NAN).is_err());
+        assert!(positive("x", f64::INFINITY).is_err());
+        assert!(non_negative("x", -1e-300).is_err());
+        let e: crate::PhysicsError = non_negative("c_rr", -1.0).unwrap_err().into();
+        assert_eq!(
+            e.to_string(),
+            "c_rr = -1 is out of range: expected a finite number >= 0"
+        );
+        let e = finite("torque_nm", f64::NAN).unwrap_err().of("segment 3");
+        assert_eq!(e.quantity, "segment 3 torque_nm");
+    }
+}
