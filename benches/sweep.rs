@@ -65,11 +65,7 @@ fn drive_points(seed: u64, offset: usize) -> Vec<Point<usize>> {
     (0..1000)
         .map(|k| {
             let m: f64 = rng.random_range(5.0..100.0);
-            Point {
-                a: m,
-                b: 200.0 / m + rng.random_range(0.0..5.0),
-                key: offset + k,
-            }
+            Point::two(m, 200.0 / m + rng.random_range(0.0..5.0), offset + k)
         })
         .collect()
 }

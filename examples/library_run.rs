@@ -48,17 +48,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     println!("infeasible designs by binding check: {binding:?}");
-    match result.sets.min_mass() {
+    match result.sets.chosen() {
         Some(set) => {
             let members = result.members(&set.key).unwrap_or_default();
             let names: Vec<String> = members
                 .iter()
                 .map(|o| format!("{} {}", study.drives[o.spec.drive].name, o.motor_id))
                 .collect();
+            let values: Vec<String> = (study.objectives.list().iter().zip(set.v))
+                .map(|(o, x)| {
+                    let (name, unit) = o.label();
+                    format!("{name} {x:.2} {unit}")
+                })
+                .collect();
             println!(
-                "lightest set: {:.1} kg, {:.2} kWh per shift: {}",
-                set.a,
-                set.b,
+                "chosen set (least {}): {}: {}",
+                study.objectives.list()[0].label().0,
+                values.join(", "),
                 names.join(", ")
             );
         }

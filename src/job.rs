@@ -130,7 +130,7 @@ pub fn prepare(
     }
     let mut sweep = SweepResult::new(&ctx.space);
     for o in &done {
-        sweep.add(&ctx.space, o);
+        sweep.add(ctx, o);
     }
     Ok(Start {
         sweep,

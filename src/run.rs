@@ -3,8 +3,8 @@
 //! 1. the reference calculation of the paper (sections 2–4) for each drive of the study;
 //! 2. the sweep: every design simulated and checked, streamed to the caller's sink in design
 //!    order, with the per-drive Pareto fronts kept;
-//! 3. the drive sets: the exact Pareto front of (set mass, DC energy per shift), the
-//!    minimum-mass and minimum-energy sets; a design with several scenario rows (a fan's
+//! 3. the drive sets: the exact Pareto front of the study's two or three objectives
+//!    (`[objectives]`), the set best in each; a design with several scenario rows (a fan's
 //!    damper duties) is a member only if it passes every one, with the figures of the
 //!    governing one;
 //! 4. the continuous refinement of each feasible traction motor's gear ratio (argmin Brent);
@@ -29,9 +29,10 @@ pub struct RunResult {
     /// checked, with the cycle it was judged on (`None` for other drives and traction drives
     /// without one).
     pub reference_designs: Vec<Option<JudgedDesign>>,
-    /// Every member of the minimum-mass set with the cycle it was judged on, in drive order
-    /// (empty without a feasible set): what the figures draw.
-    pub min_mass_judged: Vec<JudgedDesign>,
+    /// Every member of the chosen set (the best in the study's first objective) with the
+    /// cycle it was judged on, in drive order (empty without a feasible set): what the
+    /// figures draw.
+    pub chosen_judged: Vec<JudgedDesign>,
     /// Number of designs (rows) in the study's space.
     pub designs: usize,
     /// Counts and per-drive fronts.
@@ -112,10 +113,10 @@ fn reference_designs(ctx: &Context<'_>) -> Vec<Option<JudgedDesign>> {
         .collect()
 }
 
-/// The members of the minimum-mass set evaluated again with their judged cycles (the
+/// The members of the chosen set evaluated again with their judged cycles (the
 /// evaluation is deterministic, so each outcome equals the sweep's).
 fn judge_members(ctx: &Context<'_>, sets: &SetFront, sweep: &SweepResult) -> Vec<JudgedDesign> {
-    let Some(p) = sets.min_mass() else {
+    let Some(p) = sets.chosen() else {
         return Vec::new();
     };
     (p.key.iter().enumerate())
@@ -144,11 +145,11 @@ pub fn finish(ctx: &Context<'_>, sweep_result: SweepResult) -> Result<RunResult,
         .flat_map(|(_, r)| refine::refine_traction(ctx, &r.best_per_motor))
         .collect();
     let bound = bound::lower_bound(study, catalog).map_err(|e| e.to_string());
-    let min_mass_judged = judge_members(ctx, &sets, &sweep_result);
+    let chosen_judged = judge_members(ctx, &sets, &sweep_result);
     Ok(RunResult {
         references,
         reference_designs: reference_designs(ctx),
-        min_mass_judged,
+        chosen_judged,
         designs: ctx.space.len(),
         sweep: sweep_result,
         sets,

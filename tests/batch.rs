@@ -429,11 +429,7 @@ fn balanced_ranges_tile_the_small_study_and_beat_equal_counts() {
 fn points(v: &[(u8, u8)], base: usize) -> Vec<Point<usize>> {
     v.iter()
         .enumerate()
-        .map(|(k, &(a, b))| Point {
-            a: f64::from(a),
-            b: f64::from(b),
-            key: base + k,
-        })
+        .map(|(k, &(a, b))| Point::two(f64::from(a), f64::from(b), base + k))
         .collect()
 }
 

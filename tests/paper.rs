@@ -31,7 +31,8 @@ fn summary() -> Summary {
                 &|_| {},
             )
             .expect("paper study runs");
-            Summary::new(&study, &result)
+            let ctx = motorsizer::sweep::Context::new(&study, &catalog).expect("context");
+            Summary::new(&ctx, &result)
         })
         .clone()
 }

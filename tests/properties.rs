@@ -190,21 +190,21 @@ proptest! {
             .prop_flat_map(|v| (Just(v.clone()), Just(v).prop_shuffle()))
     ) {
         let points = |v: &[(f64, f64, usize)]| -> Vec<Point<usize>> {
-            v.iter().map(|&(a, b, key)| Point { a, b, key }).collect()
+            v.iter().map(|&(a, b, key)| Point::two(a, b, key)).collect()
         };
         let f = front(points(&v));
         let dominates = |x: &Point<usize>, y: &Point<usize>| {
-            x.a <= y.a && x.b <= y.b && (x.a < y.a || x.b < y.b)
+            x.v[0] <= y.v[0] && x.v[1] <= y.v[1] && (x.v[0] < y.v[0] || x.v[1] < y.v[1])
         };
         for x in &f {
-            prop_assert!(x.a.is_finite() && x.b.is_finite());
-            prop_assert!(v.iter().any(|&(a, b, key)| key == x.key && a.total_cmp(&x.a).is_eq() && b.total_cmp(&x.b).is_eq()));
+            prop_assert!(x.v[0].is_finite() && x.v[1].is_finite());
+            prop_assert!(v.iter().any(|&(a, b, key)| key == x.key && a.total_cmp(&x.v[0]).is_eq() && b.total_cmp(&x.v[1]).is_eq()));
             for y in &f {
                 prop_assert!(!dominates(x, y), "{x:?} dominates {y:?} on the front");
             }
         }
         for &(a, b, _) in v.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
-            prop_assert!(f.iter().any(|x| x.a <= a && x.b <= b), "({a}, {b}) is not covered");
+            prop_assert!(f.iter().any(|x| x.v[0] <= a && x.v[1] <= b), "({a}, {b}) is not covered");
         }
         prop_assert_eq!(&f, &front(points(&shuffled)));
         prop_assert_eq!(&f, &front(f.clone()));
@@ -229,18 +229,7 @@ fn objective() -> impl Strategy<Value = (f64, f64, usize)> {
 /// dominates. Fixed by normalising `-0.0` to `0.0` before sorting.
 #[test]
 fn pareto_front_with_signed_zero() {
-    let f = front(vec![
-        Point {
-            a: -0.0,
-            b: 1.0,
-            key: 1,
-        },
-        Point {
-            a: 0.0,
-            b: 0.0,
-            key: 0,
-        },
-    ]);
+    let f = front(vec![Point::two(-0.0, 1.0, 1), Point::two(0.0, 0.0, 0)]);
     let keys: Vec<usize> = f.iter().map(|p| p.key).collect();
     assert_eq!(keys, [0], "(0, 0) dominates (-0, 1)");
 }

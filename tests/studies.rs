@@ -225,7 +225,7 @@ fn the_refuse_truck_sets_contain_a_compactor_design() {
         &|_| {},
     )
     .unwrap();
-    let set = r.sets.min_mass().expect("a feasible set");
+    let set = r.sets.chosen().expect("a feasible set");
     let members = r.members(&set.key).unwrap();
     let kinds: Vec<Kind> = members
         .iter()
@@ -233,9 +233,16 @@ fn the_refuse_truck_sets_contain_a_compactor_design() {
         .collect();
     assert_eq!(kinds, [Kind::Traction, Kind::Duty, Kind::Pump]);
     assert!(matches!(members[1].spec.params, Params::Duty { .. }));
-    // The set's totals are the sums of its members in drive order.
-    let mass: f64 = members.iter().map(|o| o.metrics.set_mass_kg).sum();
-    assert!((mass - set.a).abs() < 1e-9 * mass);
+    // The set's first objective (the default: motor mass, with inverters and converters) is
+    // the sum of its members' hardware: each one's set mass less its battery share.
+    let mass: f64 = (members.iter())
+        .map(|o| o.metrics.set_mass_kg - o.metrics.battery_mass_kg)
+        .sum();
+    assert!(
+        (mass - set.v[0]).abs() < 1e-9 * mass,
+        "{mass} against {}",
+        set.v[0]
+    );
 }
 
 /// Cuts the `[[drive]]` table named `name` (up to the next `[[drive]]` or the end) out of a
@@ -275,7 +282,7 @@ fn removing_any_drive_leaves_a_valid_study_whose_sets_lack_it() {
             &|_| {},
         )
         .unwrap();
-        let set = r.sets.min_mass().expect("a feasible set");
+        let set = r.sets.chosen().expect("a feasible set");
         assert_eq!(set.key.len(), 2, "without {name}");
         let members = r.members(&set.key).unwrap();
         assert!(members.iter().all(|o| s.drives[o.spec.drive].name != name));
@@ -299,8 +306,8 @@ fn the_figures_show_the_winding_temperature_of_designs_csv() {
     )
     .unwrap();
     let d = rows(&dir.join("designs.csv"));
-    assert_eq!(f.result.min_mass_judged.len(), s.drives.len());
-    for j in &f.result.min_mass_judged {
+    assert_eq!(f.result.chosen_judged.len(), s.drives.len());
+    for j in &f.result.chosen_judged {
         let id = j.outcome.id.unwrap();
         let row = &d[id];
         let csv_peak = num(row, "thermal_peak_winding_c");

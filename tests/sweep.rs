@@ -71,42 +71,76 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     (h, rows)
 }
 
-#[test]
-fn the_set_front_equals_brute_force_over_every_feasible_set() {
-    let (a, _) = outputs();
-    let (h, rows) = read_csv(&a.join("designs.csv"));
+/// The small study with three objectives, run once (in a scratch folder: the catalog path
+/// made absolute).
+fn three_objectives() -> &'static PathBuf {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = scratch("three");
+        std::fs::create_dir_all(&dir).unwrap();
+        let catalog = std::fs::canonicalize("catalogs/motors.csv").unwrap();
+        let text = std::fs::read_to_string(SMALL).unwrap().replace(
+            "catalog = \"../../../catalogs/motors.csv\"",
+            &format!("catalog = {:?}", catalog.display().to_string()),
+        );
+        let study = dir.join("three.toml");
+        std::fs::write(
+            &study,
+            format!(
+                "{text}\n[objectives]\nminimize = [\"motor_mass\", \"energy_per_shift\", \
+                 \"peak_dc_power\"]\n"
+            ),
+        )
+        .unwrap();
+        let out = dir.join("out");
+        let o = Command::new(env!("CARGO_BIN_EXE_motorsizer"))
+            .args(["run", "--jobs", "2", "--out"])
+            .arg(&out)
+            .arg(&study)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    })
+}
+
+type Row = (usize, [f64; 3]);
+
+/// Each drive's candidates from `designs.csv`: its feasible rows with the values of the
+/// designs.csv columns `cols` (one per objective), a fan design over both its duties (a set
+/// member only if every duty row is feasible, with the figures of the row of most energy).
+fn candidates(dir: &Path, cols: &[&str]) -> BTreeMap<String, Vec<Row>> {
+    let (h, rows) = read_csv(&dir.join("designs.csv"));
     let col = |n: &str| {
         h.iter()
             .position(|c| c == n)
             .unwrap_or_else(|| panic!("{n}"))
     };
-    let (id, drive, feas, mass, energy) = (
+    let (id, drive, feas, energy) = (
         col("design_id"),
         col("drive"),
         col("feasible"),
-        col("set_mass_kg"),
         col("energy_battery_kwh"),
     );
-    type Row = (usize, f64, f64);
-    let row = |r: &Vec<String>| -> Row {
-        (
-            r[id].parse().unwrap(),
-            r[mass].parse().unwrap(),
-            r[energy].parse().unwrap(),
-        )
+    let idx: Vec<usize> = cols.iter().map(|c| col(c)).collect();
+    let row = |r: &Vec<String>| -> (Row, f64) {
+        let mut v = [0.0; 3];
+        for (x, &k) in v.iter_mut().zip(&idx) {
+            *x = r[k].parse().unwrap();
+        }
+        ((r[id].parse().unwrap(), v), r[energy].parse().unwrap())
     };
     let mut by_drive: BTreeMap<String, Vec<Row>> = BTreeMap::new();
-    // A fan design is (motor, set-point); its damper duties are scenarios: it is a set member
-    // only if every duty row is feasible, with the figures of the row of most energy.
     let (motor, set_point) = (col("motor_id"), col("set_point_rpm"));
-    let mut fan: BTreeMap<(String, String), Vec<(bool, Row)>> = BTreeMap::new();
+    type Duty = (bool, (Row, f64));
+    let mut fan: BTreeMap<(String, String), Vec<Duty>> = BTreeMap::new();
     for r in &rows {
         if r[drive] == "fan" {
             fan.entry((r[motor].clone(), r[set_point].clone()))
                 .or_default()
                 .push((r[feas] == "true", row(r)));
         } else if r[feas] == "true" {
-            by_drive.entry(r[drive].clone()).or_default().push(row(r));
+            by_drive.entry(r[drive].clone()).or_default().push(row(r).0);
         }
     }
     assert!(
@@ -117,10 +151,17 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
         let worst = g
             .iter()
             .map(|(_, x)| *x)
-            .reduce(|w, x| if x.2 > w.2 { x } else { w })
+            .reduce(|w, x| if x.1 > w.1 { x } else { w })
             .unwrap();
-        by_drive.entry("fan".into()).or_default().push(worst);
+        by_drive.entry("fan".into()).or_default().push(worst.0);
     }
+    by_drive
+}
+
+/// `pareto.csv` of `dir` equals the front of every feasible set found by brute force, in the
+/// objectives whose designs.csv columns are `cols` and whose pareto.csv columns are `names`.
+fn front_equals_brute_force(dir: &Path, cols: &[&str], names: &[&str]) {
+    let by_drive = candidates(dir, cols);
     let (t, f, hy) = (
         &by_drive["traction"],
         &by_drive["fan"],
@@ -131,8 +172,7 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
         for y in f {
             for z in hy {
                 all.push(Point {
-                    a: x.1 + y.1 + z.1,
-                    b: x.2 + y.2 + z.2,
+                    v: std::array::from_fn(|i| x.1[i] + y.1[i] + z.1[i]),
                     key: (x.0, y.0, z.0),
                 });
             }
@@ -142,9 +182,34 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
         all.len() > 1,
         "the small study must have several feasible sets"
     );
-    let brute = front(all);
-    let (ph, prow) = read_csv(&a.join("pareto.csv"));
+    // By definition: the sets no other set dominates (no worse in every objective, better
+    // in one), in the order of the objectives.
+    let mut brute: Vec<_> = (all.iter())
+        .filter(|p| {
+            !all.iter()
+                .any(|q| q.dominates(p) || (q.weakly_dominates(p) && q.key < p.key))
+        })
+        .cloned()
+        .collect();
+    brute.sort_by(|x, y| {
+        (x.v.iter().zip(&y.v))
+            .map(|(a, b)| a.total_cmp(b))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(x.key.cmp(&y.key))
+    });
+    assert_eq!(
+        brute,
+        front(all),
+        "the library's front() agrees with the definition"
+    );
+    let (ph, prow) = read_csv(&dir.join("pareto.csv"));
     let pc = |n: &str| ph.iter().position(|c| c == n).unwrap();
+    assert_eq!(
+        &ph[1..=names.len()],
+        names,
+        "objective columns right after rank"
+    );
     assert_eq!(prow.len(), brute.len());
     for (r, p) in prow.iter().zip(&brute) {
         let key: (usize, usize, usize) = (
@@ -154,13 +219,55 @@ fn the_set_front_equals_brute_force_over_every_feasible_set() {
         );
         assert!(!r[pc("hydraulic_pump_speed_rpm")].is_empty());
         assert_eq!(key, p.key);
-        // bit for bit: the shortest round-trip representation of the same f64
-        assert_eq!(r[pc("mass_kg")], p.a.to_string());
-        assert_eq!(r[pc("energy_kwh")], p.b.to_string());
+        for (k, n) in names.iter().enumerate() {
+            let x: f64 = r[pc(n)].parse().unwrap();
+            assert!(
+                (x - p.v[k]).abs() <= 1e-5 * p.v[k].abs(),
+                "{n}: {x} in pareto.csv, {} by brute force",
+                p.v[k]
+            );
+        }
     }
+    // best.csv: the set best in each objective, with the same columns.
+    let (bh, best) = read_csv(&dir.join("best.csv"));
+    assert_eq!(bh[1..], ph[1..]);
+    assert_eq!(best.len(), names.len());
+    for (k, b) in best.iter().enumerate() {
+        let lowest = (prow.iter())
+            .map(|r| r[pc(names[k])].parse::<f64>().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(b[pc(names[k])].parse::<f64>().unwrap(), lowest, "{}", b[0]);
+    }
+}
+
+#[test]
+fn the_set_front_equals_brute_force_over_every_feasible_set() {
+    // The default objectives: motor mass (no inverters in this study) and energy per shift.
+    let (a, _) = outputs();
+    front_equals_brute_force(
+        a,
+        &["motor_mass_kg", "energy_battery_kwh"],
+        &["motor_mass_kg", "energy_per_shift_kwh"],
+    );
     let (_, best) = read_csv(&a.join("best.csv"));
-    assert_eq!(best[0][0], "min_mass");
-    assert_eq!(best[1][0], "min_energy");
+    assert_eq!(best[0][0], "motor_mass");
+    assert_eq!(best[1][0], "energy_per_shift");
+}
+
+#[test]
+fn a_three_objective_front_equals_brute_force() {
+    let dir = three_objectives();
+    front_equals_brute_force(
+        dir,
+        &[
+            "motor_mass_kg",
+            "energy_battery_kwh",
+            "battery_peak_discharge_kw",
+        ],
+        &["motor_mass_kg", "energy_per_shift_kwh", "peak_dc_power_kw"],
+    );
+    let (_, prow) = read_csv(&dir.join("pareto.csv"));
+    assert!(prow.len() >= 2, "a trade-off in three objectives: {prow:?}");
 }
 
 #[test]
@@ -257,10 +364,10 @@ fn designs_csv_reads_back_into_the_same_outcomes_and_the_same_results() {
     // The sweep assembled from the file finishes to the same summary as the run itself.
     let mut sweep = motorsizer::sweep::SweepResult::new(&ctx.space);
     for o in &back {
-        sweep.add(&ctx.space, o);
+        sweep.add(&ctx, o);
     }
     let result = motorsizer::run::finish(&ctx, sweep).unwrap();
-    let summary = motorsizer::output::summary::Summary::new(&study, &result);
+    let summary = motorsizer::output::summary::Summary::new(&ctx, &result);
     let mut text = serde_json::to_string_pretty(&summary).unwrap();
     text.push('\n');
     assert_eq!(

@@ -15,14 +15,14 @@
 //!   "cost": { "model": { "traction": 1200, "fan_periods": 3, "hydraulic": 1 }, "shard": 3600, "total": 14403 },
 //!   "designs_csv": { "path": "designs.csv", "hash": "fnv1a64:…" },
 //!   "counts": { "traction": { "designs": 3, "feasible": 2, "numerical": 0 }, … },
-//!   "fronts": { "traction": [ { "design_id": 7, "set_mass_kg": 41.2, "energy_kwh": 9.8 } ], … }
+//!   "fronts": { "traction": [ { "design_id": 7, "objectives": [41.2, 9.8] } ], … }
 //! }
 //! ```
 //!
 //! Paths are as the shard was given them (the study) or as the study resolves them (the
 //! catalog); the hashes ([`hash`](super::hash)) are what the merge compares. The fronts are
-//! those of the shard's feasible designs (mass = the drive's set mass, energy = DC energy per
-//! shift); the merge recomputes every front from the rows and checks these against it.
+//! those of the shard's feasible designs in the study's objectives (`[objectives]`, in its
+//! order); the merge recomputes every front from the rows and checks these against it.
 
 use serde::{Deserialize, Serialize};
 
@@ -31,7 +31,7 @@ use crate::sweep::SweepResult;
 use super::plan::CostModel;
 
 /// The manifest format tag.
-pub const FORMAT: &str = "motorsizer-shard/1";
+pub const FORMAT: &str = "motorsizer-shard/2";
 /// The manifest's file name in a shard folder.
 pub const FILE: &str = "manifest.json";
 
@@ -89,14 +89,12 @@ pub struct Counts {
 pub struct DriveCountsByDrive(pub Vec<Counts>);
 
 /// A member of a per-drive front.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrontPoint {
     /// Design id.
     pub design_id: usize,
-    /// The drive's set mass, kg.
-    pub set_mass_kg: f64,
-    /// DC energy per shift, kWh.
-    pub energy_kwh: f64,
+    /// Its objective values, in the study's order.
+    pub objectives: Vec<f64>,
 }
 
 /// The per-drive fronts, in study order.
@@ -104,8 +102,8 @@ pub struct FrontPoint {
 pub struct Fronts(pub Vec<Vec<FrontPoint>>);
 
 impl Fronts {
-    /// The fronts of a sweep.
-    pub fn of(s: &SweepResult) -> Fronts {
+    /// The fronts of a sweep over `dims` objectives.
+    pub fn of(s: &SweepResult, dims: usize) -> Fronts {
         Fronts(
             s.drives
                 .iter()
@@ -114,8 +112,7 @@ impl Fronts {
                         .iter()
                         .map(|(p, _)| FrontPoint {
                             design_id: p.key,
-                            set_mass_kg: p.a,
-                            energy_kwh: p.b,
+                            objectives: p.v[..dims].to_vec(),
                         })
                         .collect()
                 })

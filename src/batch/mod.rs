@@ -273,7 +273,7 @@ pub fn run_shard(
             hash: file_hash(&designs_path)?,
         },
         counts: DriveCountsByDrive::of(&result),
-        fronts: Fronts::of(&result),
+        fronts: Fronts::of(&result, ctx.study.objectives.list().len()),
     };
     output::write_json(&manifest_path, &m)?;
     Ok(m)
@@ -448,8 +448,7 @@ pub fn check_shards(
 fn points(f: &[manifest::FrontPoint]) -> Vec<Point<usize>> {
     f.iter()
         .map(|p| Point {
-            a: p.set_mass_kg,
-            b: p.energy_kwh,
+            v: std::array::from_fn(|i| p.objectives.get(i).copied().unwrap_or(0.0)),
             key: p.design_id,
         })
         .collect()
@@ -459,8 +458,7 @@ fn same_front(x: &[Point<usize>], y: &[Point<usize>]) -> bool {
     x.len() == y.len()
         && x.iter().zip(y).all(|(p, q)| {
             p.key == q.key
-                && (p.a + 0.0).to_bits() == (q.a + 0.0).to_bits()
-                && (p.b + 0.0).to_bits() == (q.b + 0.0).to_bits()
+                && (p.v.iter().zip(&q.v)).all(|(a, b)| (a + 0.0).to_bits() == (b + 0.0).to_bits())
         })
 }
 
@@ -552,10 +550,12 @@ pub fn merge(
         let mut own = SweepResult::new(&ctx.space);
         for o in &rows {
             writer.write(o, &study.drives)?;
-            sweep_result.add(&ctx.space, o);
-            own.add(&ctx.space, o);
+            sweep_result.add(&ctx, o);
+            own.add(&ctx, o);
         }
-        if DriveCountsByDrive::of(&own) != m.counts || Fronts::of(&own) != m.fronts {
+        if DriveCountsByDrive::of(&own) != m.counts
+            || Fronts::of(&own, ctx.study.objectives.list().len()) != m.fronts
+        {
             return Err(BatchError::Input {
                 path: dir.join(manifest::FILE).display().to_string(),
                 message: "its counts or fronts disagree with its designs.csv".into(),
@@ -566,7 +566,12 @@ pub fn merge(
         }
     }
     writer.finish()?;
-    same_fronts(study, union, &Fronts::of(&sweep_result), out)?;
+    same_fronts(
+        study,
+        union,
+        &Fronts::of(&sweep_result, ctx.study.objectives.list().len()),
+        out,
+    )?;
     let f = crate::job::finish_into(&ctx, out, sweep_result)?;
     Ok(f)
 }

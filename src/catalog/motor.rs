@@ -164,6 +164,9 @@ pub struct Motor {
     pub efficiency_map: Option<Arc<EfficiencyMap>>,
     /// Winding temperature at which the map was measured, °C (with a map only).
     pub map_winding_temp_c: Option<f64>,
+    /// List price of one motor, € (the catalog's `price_eur`, with its `price_source`);
+    /// `None`: no price, so the motor cannot be in a set chosen by cost.
+    pub price_eur: Option<f64>,
 }
 
 impl Motor {

@@ -13,7 +13,7 @@ use super::motor::{Cooling, Motor, Role};
 use crate::units::{kw_to_w, rpm_to_rad_s};
 
 /// Every column of the catalog, in the documented order.
-pub const COLUMNS: [&str; 28] = [
+pub const COLUMNS: [&str; 30] = [
     "id",
     "manufacturer",
     "model",
@@ -39,6 +39,8 @@ pub const COLUMNS: [&str; 28] = [
     "torque_constant_nm_per_arms",
     "efficiency_map",
     "map_winding_temp_c",
+    "price_eur",
+    "price_source",
     "source",
     "assumed",
     "notes",
@@ -47,7 +49,7 @@ pub const COLUMNS: [&str; 28] = [
 /// Columns that may be left out of the header, and whose cells may be empty: free text, and
 /// the values a datasheet often lacks, which the loader then derives ([`super::derive`]).
 /// Of `base_speed_rpm` and `cont_power_kw` a row must give at least one.
-pub const OPTIONAL_COLUMNS: [&str; 17] = [
+pub const OPTIONAL_COLUMNS: [&str; 19] = [
     "variant",
     "peak_torque_nm",
     "peak_duration_s",
@@ -63,6 +65,8 @@ pub const OPTIONAL_COLUMNS: [&str; 17] = [
     "torque_constant_nm_per_arms",
     "efficiency_map",
     "map_winding_temp_c",
+    "price_eur",
+    "price_source",
     "assumed",
     "notes",
 ];
@@ -141,6 +145,12 @@ pub struct MotorRecord {
     /// 20 °C, rule D10).
     #[serde(default)]
     pub map_winding_temp_c: String,
+    /// List price of one motor, € (optional; the cost objective's value).
+    #[serde(default)]
+    pub price_eur: String,
+    /// Where the price comes from (required with a price).
+    #[serde(default)]
+    pub price_source: String,
     /// Where the values come from (non-empty).
     pub source: String,
     /// `|`-joined names of the columns whose values are assumed or derived (may be empty).
@@ -504,6 +514,7 @@ impl TryFrom<MotorRecord> for Motor {
             Some(raw) => p.number("torque_constant_nm_per_arms", raw, Accept::Positive),
         };
         let map_temp = map_temperature(&r, &mut p);
+        let price_eur = price(&r, &mut p);
         // A bad cell is NaN here, which no order check or conversion check flags twice.
         let mass_assumed = assumed.iter().any(|c| c == "mass_kg");
         let (n, mut derived) = cells.derive(insulation, mass_assumed);
@@ -557,8 +568,38 @@ impl TryFrom<MotorRecord> for Motor {
             derived,
             efficiency_map: None,
             map_winding_temp_c: map_temp.map(|(t, _)| t),
+            price_eur,
         })
     }
+}
+
+/// The row's price, €, with its source: both cells empty, or a price > 0 and a source.
+fn price(r: &MotorRecord, p: &mut Problems) -> Option<f64> {
+    let (raw, source) = (r.price_eur.trim(), r.price_source.trim());
+    if raw.is_empty() {
+        if !source.is_empty() {
+            p.push(
+                "price_eur",
+                raw,
+                FieldProblemKind::Invalid {
+                    reason: "empty, but price_source is given: expected a price > 0".to_owned(),
+                },
+            );
+        }
+        return None;
+    }
+    let x = p.number("price_eur", raw, Accept::Positive)?;
+    if source.is_empty() {
+        p.push(
+            "price_source",
+            source,
+            FieldProblemKind::Invalid {
+                reason: "empty, but price_eur is given: expected where the price comes from"
+                    .to_owned(),
+            },
+        );
+    }
+    Some(x)
 }
 
 /// The map's winding temperature, °C, and whether it was derived (D10), when the row names a
@@ -909,6 +950,8 @@ mod tests {
             torque_constant_nm_per_arms: None,
             efficiency_map: String::new(),
             map_winding_temp_c: String::new(),
+            price_eur: String::new(),
+            price_source: String::new(),
             source: "https://example.org".into(),
             assumed: "base_speed_rpm|peak_duration_s".into(),
             notes: None,

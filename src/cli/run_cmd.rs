@@ -183,21 +183,34 @@ fn print_reference(s: &Summary, d: &DriveSection) {
 }
 
 fn print_sets(s: &Summary) {
-    let mut header = format!("\n{:<11} {:>8} {:>10}", "best set", "mass_kg", "energy_kwh");
+    let Some(first) = s
+        .best_sets
+        .by_objective
+        .first()
+        .and_then(|b| b.set.as_ref())
+    else {
+        println!("\nno feasible set");
+        return;
+    };
+    let mut header = format!("\n{:<22}", "best set");
+    for v in &first.objectives {
+        header.push_str(&format!(" {:>20}", v.column));
+    }
     for d in &s.drives {
         header.push_str(&format!("  {:<24} {:<16}", d.name, "parameters"));
     }
     println!("{header}");
-    for (name, b) in [
-        ("min mass", &s.best_sets.min_mass),
-        ("min energy", &s.best_sets.min_energy),
-    ] {
-        let Some(b) = b else {
-            println!("{name:<11} no feasible set");
+    for b in &s.best_sets.by_objective {
+        let name = format!("least {}", b.objective);
+        let Some(set) = &b.set else {
+            println!("{name:<22} no feasible set");
             continue;
         };
-        let mut line = format!("{name:<11} {:>8.1} {:>10.2}", b.mass_kg, b.energy_kwh);
-        for m in &b.members {
+        let mut line = format!("{name:<22}");
+        for v in &set.objectives {
+            line.push_str(&format!(" {:>20.2}", v.value));
+        }
+        for m in &set.members {
             let params = match (m.gear_ratio, m.set_point_rpm, m.open_fraction, m.period_s) {
                 (Some(r), ..) => format!("i {r:.2}"),
                 (None, Some(sp), Some(o), Some(p)) => format!("{sp:.0} rpm {o:.2}/{p:.0}s*"),
@@ -206,6 +219,9 @@ fn print_sets(s: &Summary) {
             line.push_str(&format!("  {:<24} {:<16}", m.motor_id, params));
         }
         println!("{line}");
+    }
+    for (drive, n) in &s.best_sets.unvalued_designs {
+        println!("{drive}: {n} feasible designs have no catalog price and are in no set");
     }
     if s.drives.iter().any(|d| d.scenarios_per_design > 1) {
         println!(

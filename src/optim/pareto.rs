@@ -1,53 +1,91 @@
-//! Two-objective Pareto fronts (both minimised), and the front of sums.
+//! Pareto fronts of two or three objectives (all minimised), and the front of sums.
 //!
-//! A point dominates another if it is no worse in both objectives and better in at least one.
-//! Fronts are kept sorted by the first objective, ties broken by the second and then by the
-//! caller's key, so every result is deterministic and independent of input order.
+//! A point dominates another if it is no worse in every objective and better in at least one.
+//! Fronts are kept sorted lexicographically by the objectives in order, ties broken by the
+//! caller's key, so every result is deterministic and independent of input order. Points
+//! carry [`DIMS`] values; a front of two objectives leaves the third at 0 in every point,
+//! which changes no comparison.
 //!
-//! **Front of sums.** For sets made of one member from each of several groups, with both
-//! objectives summed over the members, the Pareto front of the sets is the non-dominated part
+//! **Front of sums.** For sets made of one member from each of several groups, with every
+//! objective summed over the members, the Pareto front of the sets is the non-dominated part
 //! of the Minkowski sum of the per-group fronts: a set containing a dominated member is
-//! dominated by the same set with that member replaced by one dominating it. So
+//! dominated by the same set with that member replaced by one dominating it (the sums are
+//! monotone in each member, in any number of objectives). So
 //! `front(A ⊕ B ⊕ C) = front(front(front(A) ⊕ front(B)) ⊕ front(C))`, and the reduction is
-//! associative and commutative (tested against brute force over every set).
+//! associative and commutative (tested against brute force over every set, in 2-D and 3-D).
 
 use std::cmp::Ordering;
 
-/// A point of a front: two objectives and a key that identifies it (ties broken by the key).
+/// Most objectives of a front.
+pub const DIMS: usize = 3;
+
+/// A point of a front: its objective values and a key that identifies it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point<K> {
-    /// First objective (e.g. mass, kg).
-    pub a: f64,
-    /// Second objective (e.g. energy, kWh).
-    pub b: f64,
+    /// Objective values, in the study's order (unused ones 0).
+    pub v: [f64; DIMS],
     /// What the point is (e.g. a design id, or the ids of a set).
     pub key: K,
 }
 
-fn order<K: Ord>(x: &Point<K>, y: &Point<K>) -> Ordering {
-    x.a.total_cmp(&y.a)
-        .then(x.b.total_cmp(&y.b))
+impl<K> Point<K> {
+    /// A point of two objectives.
+    pub fn two(a: f64, b: f64, key: K) -> Point<K> {
+        Point {
+            v: [a, b, 0.0],
+            key,
+        }
+    }
+
+    /// Whether every value is finite.
+    pub fn is_finite(&self) -> bool {
+        self.v.iter().all(|x| x.is_finite())
+    }
+
+    /// Whether `self` is no worse than `other` in every objective.
+    pub fn weakly_dominates<L>(&self, other: &Point<L>) -> bool {
+        self.v.iter().zip(&other.v).all(|(x, y)| x <= y)
+    }
+
+    /// Whether `self` dominates `other`: no worse in every objective, better in one.
+    pub fn dominates<L>(&self, other: &Point<L>) -> bool {
+        self.weakly_dominates(other) && self.v.iter().zip(&other.v).any(|(x, y)| x < y)
+    }
+}
+
+/// Lexicographic order of the values, then the key.
+pub fn order<K: Ord>(x: &Point<K>, y: &Point<K>) -> Ordering {
+    (x.v.iter().zip(&y.v))
+        .map(|(a, b)| a.total_cmp(b))
+        .find(|o| o.is_ne())
+        .unwrap_or(Ordering::Equal)
         .then_with(|| x.key.cmp(&y.key))
 }
 
-/// The non-dominated points of `points`, sorted by `a` ascending (so `b` strictly descending).
-/// Of exactly equal points only the one with the smallest key is kept. Non-finite points are
-/// dropped.
+/// Whether `q` keeps `p` off a front: `q` weakly dominates `p` and is better somewhere, or
+/// equals it with a smaller key.
+pub fn beats<K: Ord>(q: &Point<K>, p: &Point<K>) -> bool {
+    q.dominates(p) || (q.weakly_dominates(p) && q.key < p.key)
+}
+
+/// The non-dominated points of `points`, in lexicographic order of their values. Of exactly
+/// equal points only the one with the smallest key is kept. Non-finite points are dropped.
 pub fn front<K: Ord>(mut points: Vec<Point<K>>) -> Vec<Point<K>> {
-    points.retain(|p| p.a.is_finite() && p.b.is_finite());
+    points.retain(Point::is_finite);
     // `total_cmp` orders −0.0 before 0.0; adding 0.0 turns −0.0 into 0.0 and changes nothing
     // else, so equal objectives compare equal.
     for p in &mut points {
-        p.a += 0.0;
-        p.b += 0.0;
+        for x in &mut p.v {
+            *x += 0.0;
+        }
     }
     points.sort_by(order);
     let mut out: Vec<Point<K>> = Vec::new();
     for p in points {
-        // Sorted by a, then b: p is dominated iff some kept point has b <= p.b.
-        match out.last() {
-            Some(last) if last.b <= p.b => {}
-            _ => out.push(p),
+        // In lexicographic order a point's dominators come before it, so p is on the front
+        // iff no kept point weakly dominates it (an equal one has a smaller key).
+        if !out.iter().any(|q| q.weakly_dominates(&p)) {
+            out.push(p);
         }
     }
     out
@@ -63,8 +101,7 @@ pub fn sum_front<K: Ord, L: Ord, M: Ord>(
     for p in x {
         for q in y {
             all.push(Point {
-                a: p.a + q.a,
-                b: p.b + q.b,
+                v: std::array::from_fn(|i| p.v[i] + q.v[i]),
                 key: join(&p.key, &q.key),
             });
         }
@@ -80,12 +117,12 @@ mod tests {
     fn pts(v: &[(f64, f64)]) -> Vec<Point<usize>> {
         v.iter()
             .enumerate()
-            .map(|(key, &(a, b))| Point { a, b, key })
+            .map(|(key, &(a, b))| Point::two(a, b, key))
             .collect()
     }
 
     fn dominates(p: &Point<usize>, q: &Point<usize>) -> bool {
-        p.a <= q.a && p.b <= q.b && (p.a < q.a || p.b < q.b)
+        p.dominates(q)
     }
 
     #[test]
@@ -122,7 +159,7 @@ mod tests {
             }
             // Every input point is dominated by or equal to a front point.
             for q in &p {
-                prop_assert!(f.iter().any(|x| x.a <= q.a && x.b <= q.b));
+                prop_assert!(f.iter().any(|x| x.weakly_dominates(q)));
             }
         }
 
@@ -151,7 +188,7 @@ mod tests {
             let (x, y, z) = (f(&x), f(&y), f(&z));
             let mut all = Vec::new();
             for p in &x { for q in &y { for r in &z {
-                all.push(Point { a: p.a + q.a + r.a, b: p.b + q.b + r.b, key: (p.key, q.key, r.key) });
+                all.push(Point { v: std::array::from_fn(|i| p.v[i] + q.v[i] + r.v[i]), key: (p.key, q.key, r.key) });
             }}}
             let brute = front(all);
             let xy = sum_front(&front(x.clone()), &front(y.clone()), |p, q| (*p, *q));
@@ -161,6 +198,44 @@ mod tests {
             let other = sum_front(&front(x), &yz, |p, qr| (*p, qr.0, qr.1));
             prop_assert_eq!(&brute, &reduced);
             prop_assert_eq!(&brute, &other);
+        }
+
+        #[test]
+        fn front_of_sums_in_three_objectives_equals_brute_force(
+            x in prop::collection::vec((0u8..8, 0u8..8, 0u8..8), 1..7),
+            y in prop::collection::vec((0u8..8, 0u8..8, 0u8..8), 1..7),
+            z in prop::collection::vec((0u8..8, 0u8..8, 0u8..8), 1..7),
+        ) {
+            let f = |v: &Vec<(u8, u8, u8)>| -> Vec<Point<usize>> {
+                v.iter()
+                    .enumerate()
+                    .map(|(key, &(a, b, c))| Point { v: [a, b, c].map(f64::from), key })
+                    .collect()
+            };
+            let (x, y, z) = (f(&x), f(&y), f(&z));
+            let mut all = Vec::new();
+            for p in &x { for q in &y { for r in &z {
+                all.push(Point {
+                    v: std::array::from_fn(|i| p.v[i] + q.v[i] + r.v[i]),
+                    key: (p.key, q.key, r.key),
+                });
+            }}}
+            // Brute force by definition: every set no other set dominates (ties: the
+            // smallest key), in lexicographic order.
+            let mut brute: Vec<_> = all
+                .iter()
+                .filter(|p| !all.iter().any(|q| beats(q, p)))
+                .cloned()
+                .collect();
+            brute.sort_by(order);
+            let xy = sum_front(&front(x), &front(y), |p, q| (*p, *q));
+            let reduced = sum_front(&xy, &front(z), |pq, r| (pq.0, pq.1, *r));
+            prop_assert_eq!(&brute, &reduced);
+            for p in &reduced {
+                for q in &reduced {
+                    prop_assert!(!q.dominates(p));
+                }
+            }
         }
     }
 }

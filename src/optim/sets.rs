@@ -1,34 +1,40 @@
-//! Drive sets: one design per drive of the study. Both objectives (set mass, DC energy per
-//! shift) are sums over the members, so the Pareto front of the sets is the front of the sum
-//! of the per-drive fronts (see [`super::pareto`]): the cross product of every feasible design
-//! is never enumerated.
+//! Drive sets: one design per drive of the study. Every objective (motor mass, energy per
+//! shift, …: two or three of them) is a sum over the members, so the Pareto front of the sets
+//! is the front of the sum of the per-drive fronts (see [`super::pareto`]): the cross product
+//! of every feasible design is never enumerated.
 
 use super::pareto::{Point, front, sum_front};
 
 /// Design ids of a set, one per drive in the study's order.
 pub type SetKey = Vec<usize>;
 
-/// The Pareto-optimal sets and the two extreme ones.
+/// The Pareto-optimal sets.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SetFront {
-    /// Non-dominated sets, by mass ascending (energy descending).
+    /// Non-dominated sets, in lexicographic order of their objectives (so by the first
+    /// objective ascending).
     pub front: Vec<Point<SetKey>>,
 }
 
 impl SetFront {
-    /// The lightest set (ties: least energy, then smallest ids).
-    pub fn min_mass(&self) -> Option<&Point<SetKey>> {
-        self.front.first()
+    /// The set the report describes: the best in the study's first objective.
+    pub fn chosen(&self) -> Option<&Point<SetKey>> {
+        self.best(0)
     }
 
-    /// The least-energy set (ties: lightest, then smallest ids).
-    pub fn min_energy(&self) -> Option<&Point<SetKey>> {
-        self.front.last()
+    /// The set best in objective `k` (ties: the lexicographic order of the objectives, then
+    /// the smallest ids). A minimum of one objective is always on the front.
+    pub fn best(&self, k: usize) -> Option<&Point<SetKey>> {
+        self.front.iter().min_by(|x, y| {
+            x.v[k]
+                .total_cmp(&y.v[k])
+                .then_with(|| super::pareto::order(x, y))
+        })
     }
 }
 
-/// The front of the sets from the per-drive fronts (each a list of (mass, energy, design
-/// id)), in the study's drive order. The sums are formed left to right, so the objective
+/// The front of the sets from the per-drive fronts (each a list of points keyed by design
+/// id), in the study's drive order. The sums are formed left to right, so the objective
 /// values are bit-identical to adding the members in drive order. No drives, or a drive
 /// without a feasible design, give no sets.
 pub fn set_front(drives: &[Vec<Point<usize>>]) -> SetFront {
@@ -38,8 +44,7 @@ pub fn set_front(drives: &[Vec<Point<usize>>]) -> SetFront {
     let mut acc: Vec<Point<SetKey>> = front(first.to_vec())
         .into_iter()
         .map(|p| Point {
-            a: p.a,
-            b: p.b,
+            v: p.v,
             key: vec![p.key],
         })
         .collect();
@@ -58,7 +63,7 @@ mod tests {
     use super::*;
 
     fn p(a: f64, b: f64, key: usize) -> Point<usize> {
-        Point { a, b, key }
+        Point::two(a, b, key)
     }
 
     #[test]
@@ -90,8 +95,7 @@ mod tests {
             for y in &f {
                 for z in &h {
                     all.push(Point {
-                        a: x.a + y.a + z.a,
-                        b: x.b + y.b + z.b,
+                        v: std::array::from_fn(|i| x.v[i] + y.v[i] + z.v[i]),
                         key: vec![x.key, y.key, z.key],
                     });
                 }
@@ -102,18 +106,17 @@ mod tests {
         assert_eq!(fast.front.len(), brute.len());
         for (x, y) in fast.front.iter().zip(&brute) {
             assert_eq!(x.key, y.key);
-            assert_eq!(x.a.to_bits(), y.a.to_bits());
-            assert_eq!(x.b.to_bits(), y.b.to_bits());
+            assert_eq!(x.v.map(f64::to_bits), y.v.map(f64::to_bits));
         }
-        assert_eq!(fast.min_mass().unwrap().key, vec![0, 100, 202]);
-        assert_eq!(fast.min_energy().unwrap().key, vec![3, 102, 201]);
+        assert_eq!(fast.best(0).unwrap().key, vec![0, 100, 202]);
+        assert_eq!(fast.best(1).unwrap().key, vec![3, 102, 201]);
     }
 
     #[test]
     fn an_empty_drive_gives_no_sets() {
         let t = vec![p(1.0, 1.0, 0)];
         let s = set_front(&[t.clone(), vec![], t.clone()]);
-        assert!(s.front.is_empty() && s.min_mass().is_none());
+        assert!(s.front.is_empty() && s.best(0).is_none());
         assert!(set_front(&[]).front.is_empty());
         // One drive: its own front.
         assert_eq!(set_front(&[t]).front.len(), 1);

@@ -16,6 +16,8 @@ pub mod simulation;
 pub mod summary;
 
 use std::io::Write;
+
+use crate::study::Objective;
 use std::path::{Path, PathBuf};
 
 /// Errors of the output layer.
@@ -83,13 +85,23 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), Out
     atomic_write(path, text.as_bytes())
 }
 
-/// The columns of `pareto.csv` and `best.csv` after the leading one: the set's totals, then
-/// one group per drive named after it (`<drive>_design_id`, `<drive>_motor_id`, and the
-/// parameters of its kind).
+/// The set's total columns of `pareto.csv` and `best.csv`: the study's objectives in its
+/// order, then every other total (the other objectives, then the battery mass).
+fn total_columns(study: &crate::study::Study) -> Vec<Option<Objective>> {
+    let chosen = study.objectives.list();
+    let rest = Objective::ALL.into_iter().filter(|o| !chosen.contains(o));
+    (chosen.iter().copied().chain(rest).map(Some))
+        .chain([None])
+        .collect()
+}
+
+/// The columns of `pareto.csv` and `best.csv` after the leading one: the set's totals
+/// ([`total_columns`]), then one group per drive named after it (`<drive>_design_id`,
+/// `<drive>_motor_id`, and the parameters of its kind).
 fn set_header(study: &crate::study::Study) -> Vec<String> {
-    let mut h: Vec<String> = ["mass_kg", "energy_kwh", "motor_mass_kg", "battery_mass_kg"]
-        .map(String::from)
-        .to_vec();
+    let mut h: Vec<String> = (total_columns(study).into_iter())
+        .map(|c| c.map_or("battery_mass_kg", Objective::column).to_string())
+        .collect();
     for d in &study.drives {
         for c in drive_columns(d.kind()) {
             h.push(format!("{}_{c}", d.name));
@@ -120,12 +132,9 @@ fn drive_columns(kind: crate::study::Kind) -> &'static [&'static str] {
 fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> {
     use crate::study::DriveKind;
     let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
-    let mut r = vec![
-        s.mass_kg.to_string(),
-        s.energy_kwh.to_string(),
-        s.motor_mass_kg.to_string(),
-        s.battery_mass_kg.to_string(),
-    ];
+    let mut r: Vec<String> = (total_columns(study).into_iter())
+        .map(|c| opt(c.map_or(Some(s.battery_mass_kg), |k| s.total(k))))
+        .collect();
     for (m, d) in s.members.iter().zip(&study.drives) {
         r.push(m.design_id.map_or(String::new(), |i| i.to_string()));
         r.push(m.motor_id.clone());
@@ -164,7 +173,8 @@ fn csv_bytes(
 
 /// Writes the files of a run that come after the sweep into `dir` (`designs.csv` was
 /// streamed during it): `checks.csv` (every check of every design, tidy), `pareto.csv`
-/// (every Pareto-optimal set, by mass), `best.csv` (the minimum-mass and minimum-energy sets)
+/// (every Pareto-optimal set, by its objectives in the study's order), `best.csv` (the set
+/// best in each objective)
 /// and `summary.json`, each atomically. Returns the summary and the paths written.
 pub fn write_run(
     dir: &Path,
@@ -182,22 +192,19 @@ pub fn write_run(
     };
     let rows: Vec<Vec<String>> = (result.sets.front.iter().enumerate())
         .filter_map(|(k, p)| {
-            let s = summary::SetSummary::of(study, result, p)?;
+            let s = summary::SetSummary::of(ctx, result, p)?;
             let mut r = vec![(k + 1).to_string()];
             r.extend(set_row(study, &s));
             Some(r)
         })
         .collect();
     atomic_write(&pareto_path, &csv_bytes(&pareto_path, lead("rank"), &rows)?)?;
-    let sum = summary::Summary::new(study, result);
+    let sum = summary::Summary::new(ctx, result);
     let best_path = dir.join("best.csv");
     let mut best = Vec::new();
-    for (name, s) in [
-        ("min_mass", &sum.best_sets.min_mass),
-        ("min_energy", &sum.best_sets.min_energy),
-    ] {
-        if let Some(s) = s {
-            let mut r = vec![name.to_string()];
+    for b in &sum.best_sets.by_objective {
+        if let Some(s) = &b.set {
+            let mut r = vec![b.objective.to_string()];
             r.extend(set_row(study, s));
             best.push(r);
         }

@@ -70,13 +70,13 @@ fn pareto(r: &RunResult) -> Result<Option<Figure>, OutputError> {
                 if next.len() >= 60_000 {
                     break 'outer;
                 }
-                next.push((a.0 + b.0, a.1 + b.1));
+                next.push((a.0 + b[0], a.1 + b[1]));
             }
         }
         points = next;
     }
     let first = points.len();
-    points.extend(r.sets.front.iter().map(|p| (p.a, p.b)));
+    points.extend(r.sets.front.iter().map(|p| (p.v[0], p.v[1])));
     let front: Vec<usize> = (first..points.len()).collect();
     let mut labels = vec![(first, "min mass".to_string())];
     if points.len() - 1 != first {
@@ -90,7 +90,7 @@ fn pareto(r: &RunResult) -> Result<Option<Figure>, OutputError> {
 /// The judged design of drive `d`: the minimum-mass set's member, else (traction) the
 /// reference design.
 fn judged_of(r: &RunResult, d: usize) -> Option<&JudgedDesign> {
-    r.min_mass_judged
+    r.chosen_judged
         .iter()
         .find(|j| j.outcome.spec.drive == d)
         .or(r.reference_designs.get(d).and_then(Option::as_ref))
@@ -200,7 +200,7 @@ pub fn figures(
     for d in 0..study.drives.len() {
         out.extend(paper_figures(study, catalog, r, d)?);
     }
-    for j in &r.min_mass_judged {
+    for j in &r.chosen_judged {
         out.extend(member_figures(study, catalog, j)?);
     }
     Ok(out)
@@ -276,27 +276,23 @@ fn best_sets_table(study: &Study, s: &Summary) -> Table {
         headers.push(format!("{} ({})", d.name, d.kind().as_str()));
         headers.push(format!("{} parameters", d.name));
     }
-    let rows = [
-        ("min mass", &s.best_sets.min_mass),
-        ("min energy", &s.best_sets.min_energy),
-    ]
-    .into_iter()
-    .filter_map(|(n, b)| {
-        let b = b.as_ref()?;
-        let mut row = vec![
-            n.to_string(),
-            format!("{:.1}", b.mass_kg),
-            format!("{:.2}", b.energy_kwh),
-            format!("{:.1}", b.motor_mass_kg),
-            format!("{:.1}", b.battery_mass_kg),
-        ];
-        for m in &b.members {
-            row.push(m.motor_id.clone());
-            row.push(member_parameters(m));
-        }
-        Some(row)
-    })
-    .collect();
+    let rows = (s.best_sets.by_objective.iter())
+        .filter_map(|best| {
+            let b = best.set.as_ref()?;
+            let mut row = vec![
+                format!("least {}", best.objective.replace('_', " ")),
+                format!("{:.1}", b.mass_kg),
+                format!("{:.2}", b.energy_kwh),
+                format!("{:.1}", b.motor_mass_kg),
+                format!("{:.1}", b.battery_mass_kg),
+            ];
+            for m in &b.members {
+                row.push(m.motor_id.clone());
+                row.push(member_parameters(m));
+            }
+            Some(row)
+        })
+        .collect();
     Table { headers, rows }
 }
 
@@ -382,10 +378,7 @@ fn shift_table(study: &Study, r: &RunResult) -> (String, Table) {
         );
         return (note, Table::default());
     }
-    let driven = r
-        .min_mass_judged
-        .iter()
-        .find(|j| !j.judged.phases.is_empty());
+    let driven = r.chosen_judged.iter().find(|j| !j.judged.phases.is_empty());
     let mut rows = Vec::new();
     for (k, p) in sh.phases.iter().enumerate() {
         let e = driven.and_then(|j| j.judged.phases.get(k));
@@ -500,10 +493,10 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
             });
         }
     }
-    if let Some(members) = r.sets.min_mass().and_then(|p| set_members(r, &p.key)) {
+    if let Some(members) = r.sets.chosen().and_then(|p| set_members(r, &p.key)) {
         for o in members {
             checks.push(DriveChecks {
-                drive: format!("{} (minimum-mass set)", study.drives[o.spec.drive].name),
+                drive: format!("{} (chosen set)", study.drives[o.spec.drive].name),
                 motor: o.motor_id.clone(),
                 rows: check_rows(o),
             });

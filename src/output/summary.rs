@@ -13,8 +13,8 @@ use crate::optim::sets::SetKey;
 use crate::paper::{self, Comparison};
 use crate::reference::{DriveReference, FanReference, HydraulicReference, TractionReference};
 use crate::run::RunResult;
-use crate::study::{Kind, Study};
-use crate::sweep::{DriveCounts, Outcome};
+use crate::study::{Kind, Objective, Study};
+use crate::sweep::{Context, DriveCounts, Outcome};
 
 /// Every input the run used that is not per drive, with its unit in the name.
 #[derive(Debug, Clone, Serialize)]
@@ -260,17 +260,36 @@ pub struct Member {
     pub period_s: Option<f64>,
 }
 
+/// One objective's value of a set.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObjectiveValue {
+    /// The objective's name in study files (`motor_mass`, `energy_per_shift`, …).
+    pub objective: &'static str,
+    /// Its column in `pareto.csv` (with the unit).
+    pub column: &'static str,
+    /// The set's value.
+    pub value: f64,
+}
+
 /// One drive set.
 #[derive(Debug, Clone, Serialize)]
 pub struct SetSummary {
-    /// Set mass: motors plus the battery their zero-emission energy needs.
+    /// The study's objectives, in its order, with the set's values (the front's sums).
+    pub objectives: Vec<ObjectiveValue>,
+    /// Set mass: the drives' hardware plus the battery their energy and power need, kg.
     pub mass_kg: f64,
-    /// Battery (cell) energy per shift.
+    /// Battery (cell) energy per shift, kWh.
     pub energy_kwh: f64,
-    /// Motors alone.
+    /// The drives' hardware: motors with their inverters and DC/DC converters, kg.
     pub motor_mass_kg: f64,
-    /// Battery alone.
+    /// Battery alone, kg.
     pub battery_mass_kg: f64,
+    /// The battery's installed energy, kWh.
+    pub battery_energy_kwh: f64,
+    /// The motors' catalog prices, € (`None`: a member has no price).
+    pub cost_eur: Option<f64>,
+    /// The drives' peak DC powers summed (coincident worst case), kW.
+    pub peak_dc_power_kw: f64,
     /// One member per drive, in study order.
     pub members: Vec<Member>,
 }
@@ -280,49 +299,121 @@ pub fn set_members<'a>(r: &'a RunResult, key: &SetKey) -> Option<Vec<&'a Outcome
     r.members(key)
 }
 
+/// The sum over `members` of objective `k`'s values, in drive order (`None`: a member has
+/// none).
+fn total(ctx: &Context<'_>, members: &[&Outcome], k: Objective) -> Option<f64> {
+    members
+        .iter()
+        .map(|o| ctx.objective_value(o, k))
+        .sum::<Option<f64>>()
+}
+
 impl SetSummary {
     /// The summary of a set on the front.
-    pub fn of(study: &Study, r: &RunResult, p: &Point<SetKey>) -> Option<SetSummary> {
+    pub fn of(ctx: &Context<'_>, r: &RunResult, p: &Point<SetKey>) -> Option<SetSummary> {
+        let study = ctx.study;
         let members = set_members(r, &p.key)?;
+        let sum = |k| total(ctx, &members, k);
         Some(SetSummary {
-            mass_kg: p.a,
-            energy_kwh: p.b,
-            motor_mass_kg: members.iter().map(|o| o.motor_mass_kg).sum(),
-            battery_mass_kg: members.iter().map(|o| o.metrics.battery_mass_kg).sum(),
-            members: members
-                .iter()
-                .map(|o| {
-                    let (gear_ratio, set_point_rpm, open_fraction, period_s) =
-                        crate::output::designs_csv::parameters(&o.spec);
-                    Member {
-                        drive: study.drives[o.spec.drive].name.clone(),
-                        design_id: o.id,
-                        motor_id: o.motor_id.clone(),
-                        inverter_id: crate::output::designs_csv::inverter_id(
-                            &study.drives[o.spec.drive],
-                            &o.spec,
-                        )
-                        .to_string(),
-                        gear_ratio,
-                        set_point_rpm,
-                        open_fraction,
-                        period_s,
-                    }
+            objectives: (study.objectives.list().iter().zip(p.v))
+                .map(|(k, value)| ObjectiveValue {
+                    objective: k.as_str(),
+                    column: k.column(),
+                    value,
                 })
                 .collect(),
+            mass_kg: sum(Objective::SetMass)?,
+            energy_kwh: sum(Objective::EnergyPerShift)?,
+            motor_mass_kg: sum(Objective::MotorMass)?,
+            battery_mass_kg: members.iter().map(|o| o.metrics.battery_mass_kg).sum(),
+            battery_energy_kwh: sum(Objective::BatteryEnergy)?,
+            cost_eur: sum(Objective::Cost),
+            peak_dc_power_kw: sum(Objective::PeakDcPower)?,
+            members: members.iter().map(|o| Member::of(study, o)).collect(),
         })
     }
+
+    /// The set's total of `k` (the front's value where `k` is an objective of the study).
+    pub fn total(&self, k: Objective) -> Option<f64> {
+        if let Some(v) = self.objectives.iter().find(|v| v.objective == k.as_str()) {
+            return Some(v.value);
+        }
+        match k {
+            Objective::MotorMass => Some(self.motor_mass_kg),
+            Objective::SetMass => Some(self.mass_kg),
+            Objective::EnergyPerShift => Some(self.energy_kwh),
+            Objective::BatteryEnergy => Some(self.battery_energy_kwh),
+            Objective::Cost => self.cost_eur,
+            Objective::PeakDcPower => Some(self.peak_dc_power_kw),
+        }
+    }
+}
+
+impl Member {
+    fn of(study: &Study, o: &Outcome) -> Member {
+        let (gear_ratio, set_point_rpm, open_fraction, period_s) =
+            crate::output::designs_csv::parameters(&o.spec);
+        Member {
+            drive: study.drives[o.spec.drive].name.clone(),
+            design_id: o.id,
+            motor_id: o.motor_id.clone(),
+            inverter_id: crate::output::designs_csv::inverter_id(
+                &study.drives[o.spec.drive],
+                &o.spec,
+            )
+            .to_string(),
+            gear_ratio,
+            set_point_rpm,
+            open_fraction,
+            period_s,
+        }
+    }
+}
+
+/// The set best in one objective.
+#[derive(Debug, Clone, Serialize)]
+pub struct BestSet {
+    /// The objective's name in study files.
+    pub objective: &'static str,
+    /// The set (`None`: no feasible set).
+    pub set: Option<SetSummary>,
 }
 
 /// `best_sets`.
 #[derive(Debug, Clone, Serialize)]
 pub struct BestSets {
-    /// The lightest feasible set.
-    pub min_mass: Option<SetSummary>,
-    /// The feasible set of least energy.
-    pub min_energy: Option<SetSummary>,
+    /// The set best in each of the study's objectives, in its order (the first is the chosen
+    /// set the report describes).
+    pub by_objective: Vec<BestSet>,
     /// Number of Pareto-optimal sets.
     pub pareto_sets: usize,
+    /// Per drive, feasible designs left out of every set for want of an objective value (no
+    /// catalog price for a cost objective).
+    pub unvalued_designs: Vec<(String, usize)>,
+}
+
+impl BestSets {
+    fn of(ctx: &Context<'_>, r: &RunResult) -> BestSets {
+        let study = ctx.study;
+        BestSets {
+            by_objective: (study.objectives.list().iter().enumerate())
+                .map(|(k, o)| BestSet {
+                    objective: o.as_str(),
+                    set: r.sets.best(k).and_then(|p| SetSummary::of(ctx, r, p)),
+                })
+                .collect(),
+            pareto_sets: r.sets.front.len(),
+            unvalued_designs: (study.drives.iter().zip(&r.sweep.drives))
+                .filter(|(_, d)| d.unvalued > 0)
+                .map(|(s, d)| (s.name.clone(), d.unvalued))
+                .collect(),
+        }
+    }
+
+    /// The chosen set: the best in the study's first objective.
+    pub fn chosen(&self) -> Option<&SetSummary> {
+        self.by_objective.first()?.set.as_ref()
+    }
 }
 
 /// `sweep`.
@@ -394,11 +485,11 @@ pub struct Summary {
     /// The first pump drive (`hydraulic.*`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hydraulic: Option<DriveSection>,
-    /// Battery of the minimum-mass set.
+    /// Battery of the chosen set (the best in the first objective).
     pub battery: Option<BatterySummary>,
     /// Sweep counts.
     pub sweep: SweepSummary,
-    /// The minimum-mass and minimum-energy sets.
+    /// The set best in each objective.
     pub best_sets: BestSets,
     /// Gear-ratio refinement of every feasible traction motor.
     pub refined: Vec<RefinedSummary>,
@@ -410,8 +501,9 @@ pub struct Summary {
 
 impl Summary {
     /// Builds the summary of a run.
-    pub fn new(study: &Study, r: &RunResult) -> Summary {
-        let min_mass = r.sets.min_mass().and_then(|p| set_members(r, &p.key));
+    pub fn new(ctx: &Context<'_>, r: &RunResult) -> Summary {
+        let study = ctx.study;
+        let min_mass = r.sets.chosen().and_then(|p| set_members(r, &p.key));
         let b = &study.battery;
         let battery = min_mass.as_ref().map(|m| {
             let ze: f64 = m.iter().map(|o| o.metrics.energy_zero_emission_kwh).sum();
@@ -421,9 +513,11 @@ impl Summary {
                 battery_mass_kg: m.iter().map(|o| o.metrics.battery_mass_kg).sum(),
             }
         });
-        let catalog_mass = min_mass
-            .as_ref()
-            .map(|m| m.iter().map(|o| o.motor_mass_kg).sum::<f64>());
+        // The lightest motors of any Pareto-optimal set, against the bound on the motors.
+        let catalog_mass = (r.sets.front.iter())
+            .filter_map(|p| set_members(r, &p.key))
+            .map(|m| m.iter().map(|o| o.motor_mass_kg).sum::<f64>())
+            .min_by(f64::total_cmp);
         let drives: Vec<DriveSection> = (0..study.drives.len())
             .map(|d| drive_section(study, r, d, min_mass.as_deref()))
             .collect();
@@ -441,14 +535,7 @@ impl Summary {
                 designs: r.designs,
                 seed: study.seed,
             },
-            best_sets: BestSets {
-                min_mass: r.sets.min_mass().and_then(|p| SetSummary::of(study, r, p)),
-                min_energy: r
-                    .sets
-                    .min_energy()
-                    .and_then(|p| SetSummary::of(study, r, p)),
-                pareto_sets: r.sets.front.len(),
-            },
+            best_sets: BestSets::of(ctx, r),
             refined: refined(study, r),
             lower_bound: bound(&r.bound, catalog_mass),
             paper_comparison: None,

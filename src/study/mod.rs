@@ -5,6 +5,7 @@
 //! position); [`Study::from_toml`] checks every value and builds the physics' plain data types.
 //! All problems of a file are reported at once, each with its key, line and accepted range.
 
+pub mod objective;
 mod raw;
 pub mod structural;
 mod validate;
@@ -18,6 +19,7 @@ use crate::shaft::ShaftProfile;
 use crate::sim::RandomRoadSettings;
 use crate::traction::{Gearbox, Requirements, Vehicle};
 
+pub use objective::{Objective, Objectives};
 pub use validate::Problem;
 
 /// Errors of the study layer.
@@ -571,6 +573,8 @@ pub struct Study {
     pub temperatures: Temperatures,
     /// The DC bus, if the study gives one.
     pub bus: Option<Bus>,
+    /// What the drive sets are optimised for (`[objectives] minimize`).
+    pub objectives: Objectives,
     /// FNV-1a 64 of the study text that was validated, extended by the bytes of each shift
     /// phase's cycle file ([`crate::input_file::fnv1a64`]).
     pub source_hash: u64,

@@ -53,6 +53,17 @@ pub struct StudyFile {
     /// The traction battery's DC bus.
     #[serde(default)]
     pub bus: Option<Spanned<BusFile>>,
+    /// What the drive sets are optimised for.
+    #[serde(default)]
+    pub objectives: Option<ObjectivesFile>,
+}
+
+/// `[objectives]`
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectivesFile {
+    /// Two or three objective names, in the order of the result columns.
+    pub minimize: Spanned<Vec<Spanned<String>>>,
 }
 
 /// `[bus]`

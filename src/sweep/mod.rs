@@ -13,7 +13,10 @@ pub use evaluate::{Context, Judged, Metrics, Numerical, Outcome, Stage};
 pub use runner::{Progress, run_blocks};
 pub use space::{DesignSpace, DesignSpec, Params};
 
-use crate::optim::pareto::{Point, front};
+use crate::optim::pareto::{DIMS, Point, beats, order};
+
+/// A design's objective values in the study's order ([`Context::objective_values`]).
+pub type Objectives = [f64; DIMS];
 
 /// Designs evaluated per parallel block: large enough to keep every core busy, small enough
 /// that memory does not grow with the sweep.
@@ -38,8 +41,9 @@ struct ScenarioGroup {
     scenarios: usize,
     feasible: usize,
     /// The feasible scenario of most DC energy per shift (so the heaviest battery); the first
-    /// in design order on a tie.
-    governing: Option<Outcome>,
+    /// in design order on a tie; with its objective values (`None`: it has none, e.g. no
+    /// price for a cost objective).
+    governing: Option<(Outcome, Option<Objectives>)>,
 }
 
 /// Designs with the same number of scenario rows evaluated.
@@ -51,8 +55,10 @@ pub struct Designs {
     pub feasible: usize,
     /// Pareto front of the feasible ones, each as its governing scenario's row.
     pub front: Vec<(Point<usize>, Outcome)>,
-    /// (set mass, energy) of the first [`MAX_PLOTTED_PER_DRIVE`] feasible ones.
-    pub points: Vec<(f64, f64)>,
+    /// The objective values of the first [`MAX_PLOTTED_PER_DRIVE`] feasible ones.
+    pub points: Vec<Objectives>,
+    /// Feasible ones without objective values (no price for a cost objective).
+    pub unvalued: usize,
 }
 
 /// What a sweep keeps of one drive: bounded by the front size, not by the number of designs.
@@ -60,10 +66,13 @@ pub struct Designs {
 pub struct DriveResult {
     /// Row counts.
     pub counts: DriveCounts,
-    /// Pareto front of (set mass, DC energy) of the feasible rows, with their outcomes.
+    /// Pareto front of the study's objectives over the feasible rows, with their outcomes.
     pub front: Vec<(Point<usize>, Outcome)>,
-    /// (set mass, energy) of the first [`MAX_PLOTTED_PER_DRIVE`] feasible rows.
-    pub feasible_points: Vec<(f64, f64)>,
+    /// The objective values of the first [`MAX_PLOTTED_PER_DRIVE`] feasible rows.
+    pub feasible_points: Vec<Objectives>,
+    /// Feasible rows (or, over scenarios, designs) without objective values: no price for a
+    /// cost objective. They are in no set.
+    pub unvalued: usize,
     /// The feasible design of least DC energy per motor (the refinement's start).
     pub best_per_motor: Vec<Outcome>,
     /// Designs over their scenario rows, by the number of scenarios each had (one entry for a
@@ -85,35 +94,35 @@ pub struct SweepResult {
 /// Most feasible designs per drive kept for the Pareto picture.
 pub const MAX_PLOTTED_PER_DRIVE: usize = 2_000;
 
-/// Adds `o` as point `p` to the Pareto front `f` (kept sorted by mass, then id), unless it is
-/// dominated or equal to a point of smaller id.
+/// Adds `o` as point `p` to the Pareto front `f` (kept in lexicographic order), unless it is
+/// dominated or equal to a point of smaller id; removes the points it beats.
 fn add_to_front(f: &mut Vec<(Point<usize>, Outcome)>, p: Point<usize>, o: &Outcome) {
-    if f.iter()
-        .any(|(q, _)| q.a <= p.a && q.b <= p.b && (q.a < p.a || q.b < p.b || q.key < p.key))
-    {
+    if !p.is_finite() || f.iter().any(|(q, _)| beats(q, &p)) {
         return;
     }
-    f.push((p, o.clone()));
-    let kept: Vec<usize> = front(f.iter().map(|(q, _)| q.clone()).collect())
-        .into_iter()
-        .map(|q| q.key)
-        .collect();
-    f.retain(|(q, _)| kept.contains(&q.key));
-    f.sort_by(|x, y| x.0.a.total_cmp(&y.0.a).then(x.0.key.cmp(&y.0.key)));
+    f.retain(|(q, _)| !beats(&p, q));
+    let at = f.partition_point(|(q, _)| order(q, &p).is_lt());
+    f.insert(at, (p, o.clone()));
 }
 
-/// Adds a feasible outcome to a front and (bounded) to the points of the picture.
+/// Adds a feasible outcome with its objective values (if any) to a front and (bounded) to the
+/// points of the picture; counts it as unvalued without values.
 fn add_feasible(
     front: &mut Vec<(Point<usize>, Outcome)>,
-    points: &mut Vec<(f64, f64)>,
+    points: &mut Vec<Objectives>,
+    unvalued: &mut usize,
     o: &Outcome,
+    values: Option<Objectives>,
 ) {
-    let (a, b) = (o.metrics.set_mass_kg, o.metrics.energy_battery_kwh);
+    let Some(v) = values else {
+        *unvalued += 1;
+        return;
+    };
     if points.len() < MAX_PLOTTED_PER_DRIVE {
-        points.push((a, b));
+        points.push(v);
     }
     let key = o.id.expect("a sweep row has an id");
-    add_to_front(front, Point { a, b, key }, o);
+    add_to_front(front, Point { v, key }, o);
 }
 
 impl DriveResult {
@@ -144,6 +153,7 @@ impl DriveResult {
         let d = self.designs.get(&scenarios).cloned().unwrap_or_default();
         self.front = d.front;
         self.feasible_points = d.points;
+        self.unvalued = d.unvalued;
         self
     }
 
@@ -157,12 +167,12 @@ impl DriveResult {
             return;
         }
         f.feasible += 1;
-        if let Some(o) = &g.governing {
-            add_feasible(&mut f.front, &mut f.points, o);
+        if let Some((o, v)) = &g.governing {
+            add_feasible(&mut f.front, &mut f.points, &mut f.unvalued, o, *v);
         }
     }
 
-    fn add_scenario(&mut self, design: usize, o: &Outcome) {
+    fn add_scenario(&mut self, design: usize, o: &Outcome, values: Option<Objectives>) {
         if self.open.as_ref().is_some_and(|g| g.design != design) {
             self.close_design();
         }
@@ -177,16 +187,16 @@ impl DriveResult {
             g.feasible += 1;
             if g.governing
                 .as_ref()
-                .is_none_or(|w| o.metrics.energy_battery_kwh > w.metrics.energy_battery_kwh)
+                .is_none_or(|(w, _)| o.metrics.energy_battery_kwh > w.metrics.energy_battery_kwh)
             {
-                g.governing = Some(o.clone());
+                g.governing = Some((o.clone(), values));
             }
         }
     }
 
-    fn add(&mut self, o: &Outcome, scenarios: Option<usize>) {
+    fn add(&mut self, o: &Outcome, scenarios: Option<usize>, values: Option<Objectives>) {
         if let Some(design) = scenarios {
-            self.add_scenario(design, o);
+            self.add_scenario(design, o, values);
         }
         let c = &mut self.counts;
         c.designs += 1;
@@ -197,7 +207,13 @@ impl DriveResult {
             return;
         }
         c.feasible += 1;
-        add_feasible(&mut self.front, &mut self.feasible_points, o);
+        add_feasible(
+            &mut self.front,
+            &mut self.feasible_points,
+            &mut self.unvalued,
+            o,
+            values,
+        );
         if o.spec.params.ratio().is_some() {
             match self
                 .best_per_motor
@@ -220,15 +236,16 @@ impl SweepResult {
         }
     }
 
-    /// Adds one outcome of `space`. Outcomes come in design order (the scenario rows of one
-    /// design are consecutive).
-    pub fn add(&mut self, space: &DesignSpace, o: &Outcome) {
+    /// Adds one outcome of the context's space, with its objective values. Outcomes come in
+    /// design order (the scenario rows of one design are consecutive).
+    pub fn add(&mut self, ctx: &Context<'_>, o: &Outcome) {
         let id = o.id.expect("a sweep row has an id");
-        let Some((drive, design)) = space.design_of(id) else {
+        let Some((drive, design)) = ctx.space.design_of(id) else {
             return;
         };
-        let grouped = space.drives()[drive].scenarios() > 1;
-        self.drives[drive].add(o, grouped.then_some(design));
+        let grouped = ctx.space.drives()[drive].scenarios() > 1;
+        let values = ctx.objective_values(o);
+        self.drives[drive].add(o, grouped.then_some(design), values);
     }
 
     /// The sweep as the drive sets see it: every drive over its designs' scenarios.
@@ -260,7 +277,7 @@ pub fn run_sweep<E>(
         BLOCK_SIZE,
         &|i| ctx.evaluate(i),
         &mut |_, o: Outcome| {
-            result.add(&ctx.space, &o);
+            result.add(ctx, &o);
             sink(&o)
         },
         on_progress,
@@ -329,7 +346,8 @@ mod tests {
         ];
         let mut r = DriveResult::default();
         for o in &rows {
-            r.add(o, Some(o.id.unwrap() / 3));
+            let v = [o.metrics.set_mass_kg, o.metrics.energy_battery_kwh, 0.0];
+            r.add(o, Some(o.id.unwrap() / 3), Some(v));
         }
         // Per row, the cheapest rows (ids 3, 5, 9, 10) would win.
         assert!(r.front.iter().any(|(p, _)| p.key == 9));
@@ -339,7 +357,7 @@ mod tests {
         // Motor 0: set mass 5 + 7 = 12, 7 kWh; motor 1 (first of the two 4 kWh rows): 10, 4.
         // Motor 1 dominates: lighter with the least energy.
         assert_eq!(keys, vec![6]);
-        assert_eq!(r.feasible_points, vec![(12.0, 7.0), (10.0, 4.0)]);
+        assert_eq!(r.feasible_points, vec![[12.0, 7.0, 0.0], [10.0, 4.0, 0.0]]);
         // Counts stay per row.
         assert_eq!(r.counts.designs, 11);
         assert_eq!(r.counts.feasible, 10);

@@ -9,8 +9,8 @@ use toml::Spanned;
 
 use super::raw::{self, Num};
 use super::{
-    Battery, Bus, Dcdc, DriveKind, DriveStudy, Kind, MotorSelection, SimulationSettings, Study,
-    Temperatures,
+    Battery, Bus, Dcdc, DriveKind, DriveStudy, Kind, MotorSelection, Objective, Objectives,
+    SimulationSettings, Study, Temperatures,
 };
 
 mod duty;
@@ -400,6 +400,7 @@ pub(super) fn study(
     );
     let temperatures = temperatures(&mut c, &file.thermal);
     let bus = file.bus.as_ref().map(|b| bus(&mut c, b));
+    let objectives = objectives(&mut c, file.objectives.as_ref());
     let mut drives = drives;
     usable_inverters(&mut c, &file, &mut drives, bus.as_ref());
     if !c.problems.is_empty() {
@@ -418,8 +419,46 @@ pub(super) fn study(
         battery,
         temperatures,
         bus,
+        objectives,
         source_hash,
     })
+}
+
+/// `[objectives] minimize`: two or three distinct names (default: motor mass and energy).
+fn objectives(c: &mut Checker<'_>, o: Option<&raw::ObjectivesFile>) -> Objectives {
+    let Some(o) = o else {
+        return Objectives::default();
+    };
+    let mut list = Vec::new();
+    for (k, name) in o.minimize.get_ref().iter().enumerate() {
+        match Objective::parse(name.get_ref()) {
+            Some(x) => list.push(x),
+            None => c.push(
+                name.span(),
+                &format!("objectives.minimize[{k}]"),
+                format!("{:?}", name.get_ref()),
+                Objectives::accepted(),
+            ),
+        }
+    }
+    let named = list.len() == o.minimize.get_ref().len();
+    match Objectives::new(list) {
+        Some(x) => x,
+        None => {
+            if named {
+                let names: Vec<&str> = (o.minimize.get_ref().iter())
+                    .map(|n| n.get_ref().as_str())
+                    .collect();
+                c.push(
+                    o.minimize.span(),
+                    "objectives.minimize",
+                    format!("{names:?}"),
+                    Objectives::accepted(),
+                );
+            }
+            Objectives::default()
+        }
+    }
 }
 
 fn bus(c: &mut Checker<'_>, b: &Spanned<raw::BusFile>) -> Bus {

@@ -42,7 +42,7 @@ use crate::losses::battery::{BusProfile, ShiftScale};
 use crate::losses::{LossModel, OperatingPoint, mission_energy_into};
 use crate::reference::SizingError;
 use crate::sim::{FanRun, RoadProfile, TractionTraceRow};
-use crate::study::{Battery, Dcdc, DriveKind, Shift, SimulationSettings, Study};
+use crate::study::{Battery, Dcdc, DriveKind, Objective, Shift, SimulationSettings, Study};
 use crate::thermal::overload::Overload;
 use crate::thermal::{LoadSegment, Periodic, ThermalCheck, ThermalModel, ThermalSettings};
 use crate::units::j_to_kwh;
@@ -431,6 +431,40 @@ impl<'a> Context<'a> {
 
     fn sim(&self) -> &'a SimulationSettings {
         &self.study.simulation
+    }
+
+    /// The objective values of a feasible outcome in the study's order (unused ones 0), each
+    /// this drive's share of the set's sum; `None` when one has no value (a cost objective
+    /// and a motor without a price).
+    pub fn objective_values(&self, o: &Outcome) -> Option<super::Objectives> {
+        let mut v = [0.0; crate::optim::pareto::DIMS];
+        for (x, &k) in v.iter_mut().zip(self.study.objectives.list()) {
+            *x = self.objective_value(o, k)?;
+        }
+        Some(v)
+    }
+
+    /// One objective's value of `o`: this drive's share of the set's sum.
+    pub fn objective_value(&self, o: &Outcome, k: Objective) -> Option<f64> {
+        let m = &o.metrics;
+        Some(match k {
+            Objective::MotorMass => self.hardware_mass_kg(o),
+            Objective::SetMass => m.set_mass_kg,
+            Objective::EnergyPerShift => m.energy_battery_kwh,
+            Objective::BatteryEnergy => {
+                m.battery_mass_kg * self.study.battery.specific_energy_wh_per_kg / 1000.0
+            }
+            Objective::Cost => self.catalog.motors().get(o.spec.motor)?.price_eur?,
+            Objective::PeakDcPower => m.battery_peak_discharge_kw,
+        })
+    }
+
+    /// The drive's hardware of `o`: its motor, inverter and DC/DC converter, kg.
+    pub fn hardware_mass_kg(&self, o: &Outcome) -> f64 {
+        let drive = &self.study.drives[o.spec.drive];
+        o.motor_mass_kg
+            + inverter_of(drive, o.spec).map_or(0.0, |i| i.mass_kg)
+            + drive.dcdc.map_or(0.0, |c| c.mass_kg)
     }
 
     /// Evaluates design `id` of the space.
