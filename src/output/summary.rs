@@ -204,7 +204,7 @@ impl DesignFigures {
 }
 
 /// One drive of the study: the paper's figures for it, the design the run judged for it
-/// (traction: the reference motor at the nominal ratio; other kinds: the minimum-mass set's
+/// (traction: the reference motor at the nominal ratio; other kinds: the chosen set's
 /// member), its counts and its scenario designs.
 #[derive(Debug, Clone, Serialize)]
 pub struct DriveSection {
@@ -228,7 +228,7 @@ pub struct DriveSection {
     pub designs_feasible_in_every_scenario: usize,
 }
 
-/// `battery`: what the minimum-mass set's zero-emission energy needs.
+/// `battery`: what the chosen set's zero-emission energy needs.
 #[derive(Debug, Clone, Serialize)]
 pub struct BatterySummary {
     /// DC energy of the zero-emission hours of a shift.
@@ -455,7 +455,7 @@ pub struct BoundSummary {
     pub total_motor_mass_kg: Option<f64>,
     /// Per drive, in study order (`None`: no bound for its kind or infeasible), kg.
     pub drives_kg: Vec<Option<f64>>,
-    /// The motors of the catalog's minimum-mass set, kg.
+    /// The lightest motors of any Pareto-optimal set, kg.
     pub catalog_set_motor_mass_kg: Option<f64>,
     /// How far above the bound, kg.
     pub gap_kg: Option<f64>,
@@ -503,9 +503,9 @@ impl Summary {
     /// Builds the summary of a run.
     pub fn new(ctx: &Context<'_>, r: &RunResult) -> Summary {
         let study = ctx.study;
-        let min_mass = r.sets.chosen().and_then(|p| set_members(r, &p.key));
+        let chosen = r.sets.chosen().and_then(|p| set_members(r, &p.key));
         let b = &study.battery;
-        let battery = min_mass.as_ref().map(|m| {
+        let battery = chosen.as_ref().map(|m| {
             let ze: f64 = m.iter().map(|o| o.metrics.energy_zero_emission_kwh).sum();
             BatterySummary {
                 zero_emission_energy_kwh: ze,
@@ -519,7 +519,7 @@ impl Summary {
             .map(|m| m.iter().map(|o| o.motor_mass_kg).sum::<f64>())
             .min_by(f64::total_cmp);
         let drives: Vec<DriveSection> = (0..study.drives.len())
-            .map(|d| drive_section(study, r, d, min_mass.as_deref()))
+            .map(|d| drive_section(study, r, d, chosen.as_deref()))
             .collect();
         let first = |k: Kind| drives.iter().find(|s| s.kind == k).cloned();
         let mut summary = Summary {
