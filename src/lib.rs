@@ -7,7 +7,8 @@
 //!
 //! Layout (one module per physical subsystem, plain data in and a result out):
 //!
-//! - [`units`]: the only place where non-SI units are converted;
+//! - [`units`]: the only place where non-SI units are converted; [`numfmt`]: the one number
+//!   format of the result files (six significant digits, no `inf`/`NaN`);
 //! - [`catalog`]: the motor catalog (raw CSV records, validated [`catalog::Motor`]s);
 //! - [`study`]: study files (raw TOML, validated [`study::Study`]);
 //! - [`envelope`]: motor torque–speed envelopes;
@@ -47,6 +48,7 @@ pub mod hydraulic;
 pub mod input_file;
 pub mod job;
 pub mod losses;
+pub mod numfmt;
 pub mod optim;
 pub mod output;
 pub mod paper;

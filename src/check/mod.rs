@@ -295,6 +295,17 @@ impl CheckKind {
 }
 
 impl CheckKind {
+    /// Its three `designs.csv` columns: `<name>_required_<unit>`, `<name>_available_<unit>`,
+    /// `<name>_margin`.
+    pub fn columns(self) -> [String; 3] {
+        let (n, u) = (self.name(), self.unit().suffix());
+        [
+            format!("{n}_required_{u}"),
+            format!("{n}_available_{u}"),
+            format!("{n}_margin"),
+        ]
+    }
+
     /// Whether the check judges a choice of the study's, not a limit of the motor: the fan
     /// set-point against the speed the vehicle needs (the sweep picks the set-point). Such a
     /// check is reported with its margin but named binding only when it fails.

@@ -2,10 +2,13 @@
 //! required, available, margin, pass`), the tidy form spreadsheets and pandas filter best.
 //! Written from the complete `designs.csv` (streamed, row by row, through the one schema of
 //! [`super::designs_csv`]), so a run, a resumed run and a merge of shards give the same bytes.
+//! Numbers as in `designs.csv` ([`crate::numfmt::fmt`]); an unbounded value or margin (a zero
+//! requirement) is an empty cell, its reason in the design's `message` there.
 
 use std::path::Path;
 
 use super::{OutputError, designs_csv};
+use crate::numfmt::fmt;
 use crate::sweep::Context;
 
 /// The header of `checks.csv`.
@@ -46,9 +49,9 @@ pub fn write(designs: &Path, out: &Path, ctx: &Context<'_>) -> Result<(), Output
                     drive,
                     c.name(),
                     c.unit().suffix(),
-                    &c.required.to_string(),
-                    &c.available.to_string(),
-                    &c.margin().to_string(),
+                    &fmt(c.required),
+                    &fmt(c.available),
+                    &fmt(c.margin()),
                     &c.passed().to_string(),
                 ])
                 .map_err(|e| e.to_string())?;

@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 
 use super::OutputError;
 use crate::check::{Check, CheckKind};
+use crate::numfmt::{fmt, fmt_echo_opt, shortest};
 use crate::study::DriveStudy;
+use crate::sweep::evaluate::finite::{metric_cells, read_unbounded};
 use crate::sweep::{DesignSpec, Numerical, Outcome, Params, Stage};
 use crate::units::rad_s_to_rpm;
 
@@ -47,12 +49,7 @@ pub const VERDICT_COLUMNS: [&str; 4] = ["feasible", "binding_check", "failure_st
 
 /// The three columns of check `k`: required, available, margin.
 pub fn check_columns(k: CheckKind) -> [String; 3] {
-    let (n, u) = (k.name(), k.unit().suffix());
-    [
-        format!("{n}_required_{u}"),
-        format!("{n}_available_{u}"),
-        format!("{n}_margin"),
-    ]
+    k.columns()
 }
 
 /// The header row: the design columns, three per check in [`CheckKind::ALL`] order, the
@@ -78,9 +75,6 @@ pub fn inverter_id<'d>(drive: &'d DriveStudy, spec: &DesignSpec) -> &'d str {
         .map_or("", |i| i.id.as_str())
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or(String::new(), |x| x.to_string())
-}
 
 /// The design's parameters as (gear ratio, set-point rpm, open fraction, period s).
 pub fn parameters(spec: &DesignSpec) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
@@ -110,42 +104,25 @@ pub fn row(o: &Outcome, drives: &[DriveStudy]) -> Vec<String> {
         drive.name.clone(),
         drive.kind().as_str().to_string(),
         o.motor_id.clone(),
-        o.motor_mass_kg.to_string(),
+        shortest(o.motor_mass_kg),
         inverter_id(drive, &o.spec).to_string(),
-        opt(ratio),
-        opt(sp),
-        opt(open),
-        opt(period),
+        fmt_echo_opt(ratio),
+        fmt_echo_opt(sp),
+        fmt_echo_opt(open),
+        fmt_echo_opt(period),
         o.seeds.map_or(String::new(), |s| s.0.to_string()),
         o.seeds.map_or(String::new(), |s| s.1.to_string()),
     ];
-    for v in [
-        m.rms_torque_nm,
-        m.peak_torque_nm,
-        m.thermal_peak_winding_c,
-        m.thermal_margin_k,
-        m.energy_shaft_kwh,
-        m.energy_dc_kwh,
-        m.energy_battery_kwh,
-        m.energy_zero_emission_kwh,
-        m.battery_mass_kg,
-        m.battery_peak_discharge_kw,
-        m.battery_peak_charge_kw,
-        m.regen_to_brakes_kwh,
-        m.set_mass_kg,
-    ] {
-        r.push(if o.numerical.is_some() || !o.simulated {
-            String::new()
-        } else {
-            v.to_string()
-        });
+    let figures = o.numerical.is_none() && o.simulated;
+    for (_, v) in metric_cells(m) {
+        r.push(if figures { fmt(v) } else { String::new() });
     }
     for k in CheckKind::ALL {
         match o.checks.iter().find(|c| c.kind == k) {
             Some(c) => {
-                r.push(c.required.to_string());
-                r.push(c.available.to_string());
-                r.push(c.margin().to_string());
+                r.push(fmt(c.required));
+                r.push(fmt(c.available));
+                r.push(fmt(c.margin()));
             }
             None => r.extend([String::new(), String::new(), String::new()]),
         }
@@ -468,10 +445,14 @@ fn read_row(
     catalog: &crate::catalog::Catalog,
 ) -> Result<Outcome, String> {
     let cell = |name: &str| &rec[cols.at(name)];
+    // An empty value is unbounded (as the row's message notes) or failed (NaN).
     let f = |name: &str| -> Result<f64, String> {
-        cell(name)
-            .parse::<f64>()
-            .map_err(|_| format!("column {name}: {:?} is not a number", cell(name)))
+        match cell(name) {
+            "" => Ok(read_unbounded(name, cell("message"))),
+            c => c
+                .parse::<f64>()
+                .map_err(|_| format!("column {name}: {c:?} is not a number")),
+        }
     };
     let (id, spec) = row_spec(&cell, space, drives, catalog)?;
     let motor = &catalog.motors()[spec.motor].id;
@@ -493,7 +474,7 @@ fn read_row(
     let mut checks = Vec::new();
     for k in CheckKind::ALL {
         let [req, avail, _] = check_columns(k);
-        if !cell(&req).is_empty() {
+        if !cell(&req).is_empty() || !cell(&avail).is_empty() {
             checks.push(Check::at_least(k, f(&req)?, f(&avail)?));
         }
     }

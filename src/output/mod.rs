@@ -73,14 +73,61 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 }
 
 /// Serialises `value` as pretty JSON (fields in declaration order, so the bytes are stable)
-/// and writes it atomically.
+/// and writes it atomically. Every float is written by [`crate::numfmt::fmt`] (six
+/// significant digits, shortest form); a non-finite one is `null`.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
-    let mut text = serde_json::to_string_pretty(value).map_err(|e| OutputError::Serialize {
+    let mut text = json_text(value).map_err(|e| OutputError::Serialize {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
     text.push('\n');
     atomic_write(path, text.as_bytes())
+}
+
+/// `value` as pretty JSON with its floats through [`crate::numfmt::fmt`].
+pub fn json_text<T: serde::Serialize>(value: &T) -> Result<String, serde_json::Error> {
+    let mut bytes = Vec::new();
+    let mut ser = serde_json::Serializer::with_formatter(&mut bytes, RoundedFormatter::default());
+    value.serialize(&mut ser)?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// serde_json's pretty formatter, with floats written by [`crate::numfmt::fmt`].
+#[derive(Default)]
+struct RoundedFormatter(serde_json::ser::PrettyFormatter<'static>);
+
+/// Delegates a [`serde_json::ser::Formatter`] method to the pretty formatter.
+macro_rules! delegate {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        fn $name<W: ?Sized + std::io::Write>(&mut self, w: &mut W $(, $arg: $ty)*) -> std::io::Result<()> {
+            self.0.$name(w $(, $arg)*)
+        }
+    )*};
+}
+
+impl serde_json::ser::Formatter for RoundedFormatter {
+    fn write_f64<W: ?Sized + std::io::Write>(&mut self, w: &mut W, x: f64) -> std::io::Result<()> {
+        match crate::numfmt::fmt(x) {
+            t if t.is_empty() => w.write_all(b"null"),
+            t => w.write_all(t.as_bytes()),
+        }
+    }
+
+    fn write_f32<W: ?Sized + std::io::Write>(&mut self, w: &mut W, x: f32) -> std::io::Result<()> {
+        self.write_f64(w, f64::from(x))
+    }
+
+    delegate! {
+        begin_array();
+        end_array();
+        begin_array_value(first: bool);
+        end_array_value();
+        begin_object();
+        end_object();
+        begin_object_key(first: bool);
+        begin_object_value();
+        end_object_value();
+    }
 }
 
 /// The columns of `pareto.csv` and `best.csv` after the leading one: the set's totals, then
@@ -119,12 +166,12 @@ fn drive_columns(kind: crate::study::Kind) -> &'static [&'static str] {
 
 fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> {
     use crate::study::DriveKind;
-    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    use crate::numfmt::{fmt, fmt_echo, fmt_echo_opt as opt};
     let mut r = vec![
-        s.mass_kg.to_string(),
-        s.energy_kwh.to_string(),
-        s.motor_mass_kg.to_string(),
-        s.battery_mass_kg.to_string(),
+        fmt(s.mass_kg),
+        fmt(s.energy_kwh),
+        fmt(s.motor_mass_kg),
+        fmt(s.battery_mass_kg),
     ];
     for (m, d) in s.members.iter().zip(&study.drives) {
         r.push(m.design_id.map_or(String::new(), |i| i.to_string()));
@@ -138,7 +185,7 @@ fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> 
                 r.extend([opt(m.set_point_rpm), opt(m.open_fraction), opt(m.period_s)]);
             }
             DriveKind::Pump(p) => {
-                r.push(crate::units::rad_s_to_rpm(p.pump_speed_rad_s).to_string());
+                r.push(fmt_echo(crate::units::rad_s_to_rpm(p.pump_speed_rad_s)));
             }
         }
     }

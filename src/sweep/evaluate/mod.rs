@@ -30,6 +30,7 @@
 
 mod duty;
 mod fan;
+pub mod finite;
 mod pump;
 mod traction;
 
@@ -240,22 +241,27 @@ impl Outcome {
     }
 
     /// The verdict's message: the numerical failure's, or for a design that was not
-    /// simulated the static checks that failed; empty otherwise.
+    /// simulated the static checks that failed; then, outside a numerical failure, a note for
+    /// every unbounded value (an empty cell, [`finite::notes`]); `; `-separated.
     pub fn message(&self) -> String {
         if let Some(n) = &self.numerical {
             return n.message.clone();
         }
-        if self.simulated {
-            return String::new();
+        let mut parts = finite::notes(self);
+        if !self.simulated {
+            let failed: Vec<&str> = (self.checks.iter())
+                .filter(|c| c.kind.is_static() && !c.passed())
+                .map(Check::name)
+                .collect();
+            parts.insert(
+                0,
+                format!(
+                    "not simulated: failed the static check(s) {}",
+                    failed.join(", ")
+                ),
+            );
         }
-        let failed: Vec<&str> = (self.checks.iter())
-            .filter(|c| c.kind.is_static() && !c.passed())
-            .map(Check::name)
-            .collect();
-        format!(
-            "not simulated: failed the static check(s) {}",
-            failed.join(", ")
-        )
+        parts.join("; ")
     }
 
     /// The binding check's name, `numerical` on a numerical failure.
@@ -514,7 +520,7 @@ impl<'a> Context<'a> {
                 message: "a check evaluated to NaN".into(),
             });
         }
-        out
+        out.rounded()
     }
 
     fn by_kind(
