@@ -102,6 +102,30 @@ pub fn shortest(x: f64) -> String {
     }
 }
 
+/// Decimal places of a trace's time column ([`fmt_time`]): 10 µs, finer than the
+/// integrators' steps, so consecutive samples keep distinct times.
+pub const TIME_DECIMALS: usize = 5;
+
+/// A time axis value of a trace: rounded to [`TIME_DECIMALS`] decimal places (six significant
+/// digits would merge samples 30 µs apart late in an hour-long mission), shortest form.
+pub fn fmt_time(t: f64) -> String {
+    if !t.is_finite() {
+        return String::new();
+    }
+    shortest(format!("{t:.TIME_DECIMALS$}").parse().unwrap_or(t))
+}
+
+/// One CSV cell of computed values: a float ([`fmt`]) or anything else as it is (integers,
+/// flags, names); `time` cells by [`fmt_time`].
+pub fn fmt_cell(cell: &str, time: bool) -> String {
+    let is_float = cell.contains(['.', 'e', 'E', 'n', 'N', 'i', 'I']);
+    match cell.parse::<f64>() {
+        Ok(x) if time => fmt_time(x),
+        Ok(x) if is_float => fmt(x),
+        _ => cell.to_string(),
+    }
+}
+
 /// The next [`SIGNIFICANT_DIGITS`]-digit decimal below `x` (`x` rounded, less one unit in
 /// its sixth significant digit), for a value that must stay below `x` once rounded.
 pub fn below(x: f64) -> f64 {
@@ -203,6 +227,20 @@ mod tests {
         assert!(same(snap(1.234_567_89), 1.234_567_89));
         assert_eq!(fmt_echo(1.234_567_89), "1.23456789");
         assert_eq!(fmt_echo(1.0 / 3.0), "0.3333333333333333");
+    }
+
+    #[test]
+    fn trace_cells() {
+        assert_eq!(fmt_time(0.0010620492020943844), "0.00106");
+        assert_eq!(fmt_time(3599.999_999_9), "3600");
+        assert_eq!(fmt_time(1.2e-7), "0");
+        assert_eq!(fmt_cell("3300.0000000000005", false), "3300");
+        assert_eq!(fmt_cell("2.3425901236790983e-9", false), "2.34259e-9");
+        assert_eq!(fmt_cell("inf", false), "");
+        assert_eq!(fmt_cell("NaN", false), "");
+        assert_eq!(fmt_cell("1", false), "1");
+        assert_eq!(fmt_cell("emrax", false), "emrax");
+        assert_eq!(fmt_cell("12345678901", false), "12345678901");
     }
 
     #[test]

@@ -15,6 +15,7 @@ use motorsizer::reference::motor_for;
 use motorsizer::sim::{self, DormandPrince45, FanRunOptions, Rk4, Tolerance};
 use motorsizer::study::{DriveKind, FanStudy, RoadSource, Study, TractionStudy};
 use motorsizer::sweep::Params;
+use motorsizer::numfmt;
 use motorsizer::units::rpm_to_rad_s;
 
 use super::Failure;
@@ -133,9 +134,9 @@ fn cycle(args: &SimulateArgs, study: &Study, d: usize, catalog: &Catalog) -> Res
     for p in &judged.points {
         trace.push_str(&format!(
             "{},{},{}\n",
-            p.time_s,
-            p.torque_nm,
-            motorsizer::units::rad_s_to_rpm(p.speed_rad_s)
+            numfmt::fmt_time(p.time_s),
+            numfmt::fmt(p.torque_nm),
+            numfmt::fmt(motorsizer::units::rad_s_to_rpm(p.speed_rad_s))
         ));
     }
     let trace_path = args.out.join("trace.csv");

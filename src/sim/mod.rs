@@ -70,14 +70,30 @@ pub use traction_loop::{
 /// Ratio between the fastest time constant and the default step: `h = τ_min / 5`.
 pub const STEPS_PER_FASTEST_TIME_CONSTANT: f64 = 5.0;
 
-/// Writes serialisable rows as CSV with a header row (the field names, units in them).
+/// Writes serialisable rows as CSV with a header row (the field names, units in them), every
+/// number in the result files' format ([`crate::numfmt::fmt_cell`]; `time_s` to 10 µs).
 pub(crate) fn write_rows_csv<T: serde::Serialize, W: std::io::Write>(
     rows: &[T],
     writer: W,
 ) -> Result<(), SimError> {
-    let mut w = csv::Writer::from_writer(writer);
+    let mut raw = csv::Writer::from_writer(Vec::new());
     for r in rows {
-        w.serialize(r).map_err(SimError::Write)?;
+        raw.serialize(r).map_err(SimError::Write)?;
+    }
+    let bytes = raw
+        .into_inner()
+        .map_err(|e| SimError::Write(csv::Error::from(e.into_error())))?;
+    let mut rdr = csv::Reader::from_reader(bytes.as_slice());
+    let header = rdr.headers().map_err(SimError::Write)?.clone();
+    let mut w = csv::Writer::from_writer(writer);
+    if !header.is_empty() {
+        w.write_record(&header).map_err(SimError::Write)?;
+    }
+    for rec in rdr.records() {
+        let rec = rec.map_err(SimError::Write)?;
+        let cells = (rec.iter().zip(&header))
+            .map(|(c, name)| crate::numfmt::fmt_cell(c, name == "time_s"));
+        w.write_record(cells).map_err(SimError::Write)?;
     }
     w.flush()
         .map_err(|e| SimError::Write(csv::Error::from(e)))?;

@@ -1008,7 +1008,10 @@ pub(crate) fn ratio_grid(lo: f64, hi: f64, step: f64) -> Vec<f64> {
         return vec![lo];
     }
     let n = ((hi - lo) / step + 1e-9).floor() as usize;
-    (0..=n).map(|k| lo + k as f64 * step).collect()
+    // `lo + k·step` as the decimals the study wrote (9.5, not 9.499999999999998).
+    (0..=n)
+        .map(|k| crate::numfmt::snap(lo + k as f64 * step))
+        .collect()
 }
 
 #[cfg(test)]
@@ -1021,6 +1024,8 @@ mod tests {
         assert_eq!(g.len(), 101);
         assert!((g[100] - 16.0).abs() < 1e-12);
         assert!((g[37] - 9.7).abs() < 1e-12);
+        assert_eq!(g[35].to_string(), "9.5");
+        assert!(g.iter().all(|r| !crate::numfmt::is_noisy(&r.to_string())));
         assert_eq!(ratio_grid(10.0, 10.0, 0.5), vec![10.0]);
     }
 }
