@@ -7,7 +7,14 @@ use std::path::Path;
 
 /// The layers, bottom first, as `docs/architecture.md` gives them.
 const LAYERS: [&[&str]; 13] = [
-    &["units", "numfmt", "valid", "input_file", "physics_error", "optim"],
+    &[
+        "units",
+        "numfmt",
+        "valid",
+        "input_file",
+        "physics_error",
+        "optim",
+    ],
     &["envelope", "duty", "traction", "fan", "hydraulic"],
     &["catalog"],
     &["losses", "thermal", "shaft"],

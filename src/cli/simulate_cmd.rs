@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use motorsizer::catalog::{Catalog, Motor, Role};
+use motorsizer::numfmt;
 use motorsizer::output::{
     self,
     simulation::{FanSimulation, TractionSimulation},
@@ -15,7 +16,6 @@ use motorsizer::reference::motor_for;
 use motorsizer::sim::{self, DormandPrince45, FanRunOptions, Rk4, Tolerance};
 use motorsizer::study::{DriveKind, FanStudy, RoadSource, Study, TractionStudy};
 use motorsizer::sweep::Params;
-use motorsizer::numfmt;
 use motorsizer::units::rpm_to_rad_s;
 
 use super::Failure;

@@ -75,7 +75,6 @@ pub fn inverter_id<'d>(drive: &'d DriveStudy, spec: &DesignSpec) -> &'d str {
         .map_or("", |i| i.id.as_str())
 }
 
-
 /// The design's parameters as (gear ratio, set-point rpm, open fraction, period s).
 pub fn parameters(spec: &DesignSpec) -> (Option<f64>, Option<f64>, Option<f64>, Option<f64>) {
     match spec.params {

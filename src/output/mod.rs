@@ -165,8 +165,8 @@ fn drive_columns(kind: crate::study::Kind) -> &'static [&'static str] {
 }
 
 fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> {
-    use crate::study::DriveKind;
     use crate::numfmt::{fmt, fmt_echo, fmt_echo_opt as opt};
+    use crate::study::DriveKind;
     let mut r = vec![
         fmt(s.mass_kg),
         fmt(s.energy_kwh),

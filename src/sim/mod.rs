@@ -91,8 +91,8 @@ pub(crate) fn write_rows_csv<T: serde::Serialize, W: std::io::Write>(
     }
     for rec in rdr.records() {
         let rec = rec.map_err(SimError::Write)?;
-        let cells = (rec.iter().zip(&header))
-            .map(|(c, name)| crate::numfmt::fmt_cell(c, name == "time_s"));
+        let cells =
+            (rec.iter().zip(&header)).map(|(c, name)| crate::numfmt::fmt_cell(c, name == "time_s"));
         w.write_record(cells).map_err(SimError::Write)?;
     }
     w.flush()

@@ -200,7 +200,10 @@ mod tests {
     fn an_unbounded_value_is_noted_and_read_back() {
         let m = note("thermal_required_k", Unbounded::Above, "why");
         assert_eq!(m, "thermal_required_k unbounded above: why");
-        assert_eq!(read_unbounded("thermal_required_k", &m).to_bits(), f64::INFINITY.to_bits());
+        assert_eq!(
+            read_unbounded("thermal_required_k", &m).to_bits(),
+            f64::INFINITY.to_bits()
+        );
         let m = note("grade_peak_available_pct", Unbounded::Below, "why");
         assert_eq!(
             read_unbounded("grade_peak_available_pct", &m).to_bits(),
