@@ -368,7 +368,7 @@ fn designs_csv_reads_back_into_the_same_outcomes_and_the_same_results() {
     }
     let result = motorsizer::run::finish(&ctx, sweep).unwrap();
     let summary = motorsizer::output::summary::Summary::new(&ctx, &result);
-    let mut text = serde_json::to_string_pretty(&summary).unwrap();
+    let mut text = motorsizer::output::json_text(&summary).unwrap();
     text.push('\n');
     assert_eq!(
         text.as_bytes(),
@@ -384,7 +384,8 @@ fn designs_csv_reads_back_into_the_same_outcomes_and_the_same_results() {
 
 /// The hydraulic scenarios are work the sweeper meets: a pump design's energy per shift is
 /// that of its governing scenario, the one of most DC energy. Checked on the default study's
-/// two scenarios against the mean of each summed power profile (the shaft power), 1e-9.
+/// two scenarios against the mean of each summed power profile (the shaft power), within the
+/// half unit of the sixth significant digit the outcomes are rounded to (5e-6 relative).
 #[test]
 fn a_pump_design_takes_the_energy_of_its_governing_scenario() {
     let study = Study::load(Path::new("studies/sweeper.toml")).unwrap();
@@ -429,7 +430,7 @@ fn a_pump_design_takes_the_energy_of_its_governing_scenario() {
         // losses grow with the load.
         let e = o.metrics.energy_shaft_kwh;
         assert!(
-            (e - heavier).abs() <= 1e-9 * heavier,
+            (e - heavier).abs() <= 5e-6 * heavier,
             "{}: {e} vs {shaft_kwh:?}",
             o.motor_id
         );

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use motorsizer::catalog::{Catalog, Motor, Role};
+use motorsizer::numfmt;
 use motorsizer::output::{
     self,
     simulation::{FanSimulation, TractionSimulation},
@@ -133,9 +134,9 @@ fn cycle(args: &SimulateArgs, study: &Study, d: usize, catalog: &Catalog) -> Res
     for p in &judged.points {
         trace.push_str(&format!(
             "{},{},{}\n",
-            p.time_s,
-            p.torque_nm,
-            motorsizer::units::rad_s_to_rpm(p.speed_rad_s)
+            numfmt::fmt_time(p.time_s),
+            numfmt::fmt(p.torque_nm),
+            numfmt::fmt(motorsizer::units::rad_s_to_rpm(p.speed_rad_s))
         ));
     }
     let trace_path = args.out.join("trace.csv");
