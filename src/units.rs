@@ -56,6 +56,56 @@ pub fn j_to_kwh(energy_j: f64) -> f64 {
     energy_j / 3.6e6
 }
 
+/// The unit suffixes of the names in the result and study files, longest first, with the
+/// unit as a person reads it: the one mapping every page and figure typesets units with.
+const TYPESET: [(&str, &str); 27] = [
+    ("nm_per_arms", "N·m/A"),
+    ("wh_per_kg", "Wh/kg"),
+    ("kg_m3", "kg/m³"),
+    ("rad_s", "rad/s"),
+    ("pct_s", "%/s"),
+    ("kgm2", "kg·m²"),
+    ("m_s2", "m/s²"),
+    ("hours", "h"),
+    ("m_s", "m/s"),
+    ("kwh", "kWh"),
+    ("kmh", "km/h"),
+    ("rpm", "min⁻¹"),
+    ("pct", "%"),
+    ("kw", "kW"),
+    ("nm", "N·m"),
+    ("kg", "kg"),
+    ("m2", "m²"),
+    ("mm", "mm"),
+    ("wh", "Wh"),
+    ("w", "W"),
+    ("m", "m"),
+    ("s", "s"),
+    ("v", "V"),
+    ("a", "A"),
+    ("c", "°C"),
+    ("k", "K"),
+    ("h", "h"),
+];
+
+/// The typeset unit of a unit suffix (`nm` → `N·m`, `kmh` → `km/h`, `rpm` → `min⁻¹`, `pct` →
+/// `%`, `k` → `K`, `c` → `°C`), or `None` for a suffix that is not a unit.
+pub fn typeset(suffix: &str) -> Option<&'static str> {
+    TYPESET.iter().find(|(s, _)| *s == suffix).map(|(_, t)| *t)
+}
+
+/// The typeset unit of a name that carries its unit (`mass_kg` → `kg`, `top_speed_kmh` →
+/// `km/h`, `hours` → `h`), or `None` when the name has no unit suffix.
+pub fn unit_of_key(key: &str) -> Option<&'static str> {
+    TYPESET.iter().find_map(|(s, t)| {
+        let bare = key == *s && s.len() > 2;
+        let suffixed = key.len() > s.len()
+            && key.ends_with(s)
+            && key.as_bytes()[key.len() - s.len() - 1] == b'_';
+        (bare || suffixed).then_some(*t)
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -78,5 +128,30 @@ mod tests {
     fn speed_conversions() {
         assert!((kmh_to_m_s(36.0) - 10.0).abs() < 1e-12);
         assert!((m_s_to_kmh(kmh_to_m_s(50.0)) - 50.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn units_are_typeset_from_their_suffixes() {
+        assert_eq!(typeset("nm"), Some("N·m"));
+        assert_eq!(typeset("rpm"), Some("min⁻¹"));
+        assert_eq!(typeset("x"), None);
+        for (key, unit) in [
+            ("mass_kg", Some("kg")),
+            ("cleaning_speed_kmh", Some("km/h")),
+            ("grade_cont_pct", Some("%")),
+            ("air_density_kg_m3", Some("kg/m³")),
+            ("wheels_inertia_kgm2", Some("kg·m²")),
+            ("coolant_temp_c", Some("°C")),
+            ("thermal_margin_k", Some("K")),
+            ("max_rate_pct_s", Some("%/s")),
+            ("hours", Some("h")),
+            ("zero_emission_hours", Some("h")),
+            ("c_rr", None),
+            ("c_d", None),
+            ("efficiency", None),
+            ("discharge_c_rate", None),
+        ] {
+            assert_eq!(unit_of_key(key), unit, "{key}");
+        }
     }
 }

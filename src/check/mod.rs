@@ -44,16 +44,30 @@ impl Unit {
         }
     }
 
-    /// The unit as a person reads it.
+    /// The unit as a person reads it ([`crate::units::typeset`] of its suffix).
     pub fn typeset(self) -> &'static str {
+        crate::units::typeset(self.suffix()).unwrap_or("")
+    }
+}
+
+/// Which way a check reads. Every check is stored as `available ≥ required`; a report names
+/// the two values after what they are, so that a reader is not misled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sense {
+    /// A capability must reach a requirement (larger is better): "required" and "available".
+    Capacity,
+    /// A value found must stay within a limit (smaller is better): `required` is the value
+    /// found (a tracking error, a temperature rise, a speed), `available` the limit.
+    Limit,
+}
+
+impl Sense {
+    /// The names of the `required` and `available` values.
+    pub fn value_names(self) -> (&'static str, &'static str) {
         match self {
-            Unit::Pct => "%",
-            Unit::Kmh => "km/h",
-            Unit::Nm => "N·m",
-            Unit::Rpm => "min⁻¹",
-            Unit::Kw => "kW",
-            Unit::K => "K",
-            Unit::V => "V",
+            Sense::Capacity => ("required", "available"),
+            Sense::Limit => ("found", "limit"),
         }
     }
 }
@@ -295,6 +309,51 @@ impl CheckKind {
 }
 
 impl CheckKind {
+    /// Which way the check reads ([`Sense`]).
+    pub fn sense(self) -> Sense {
+        match self {
+            CheckKind::SpeedTracking
+            | CheckKind::ShiftTracking
+            | CheckKind::ShiftThermal
+            | CheckKind::ShiftOverload
+            | CheckKind::Thermal
+            | CheckKind::FanAllowedSpeed
+            | CheckKind::FanMaxSpeed
+            | CheckKind::HydMaxSpeed
+            | CheckKind::DutyMaxSpeed
+            | CheckKind::BusVoltage
+            | CheckKind::Overload => Sense::Limit,
+            _ => Sense::Capacity,
+        }
+    }
+
+    /// What the check asks, as a person reads it.
+    pub fn describe(self) -> &'static str {
+        match self {
+            CheckKind::GradeCont => "continuous gradeability ≥ the continuous grade",
+            CheckKind::GradePeak => "peak gradeability ≥ the peak grade",
+            CheckKind::TopSpeed => "flat-road top speed ≥ the top speed",
+            CheckKind::Adhesion => "steepest grade the driven axle climbs ≥ the peak grade",
+            CheckKind::SimRmsTorque => "continuous torque ≥ RMS torque of the cycle",
+            CheckKind::SpeedTracking => "largest speed error ≤ the allowed band",
+            CheckKind::ShiftTracking => "largest speed error on the route ≤ the band",
+            CheckKind::ShiftThermal => "winding rise on the route ≤ the limit's rise",
+            CheckKind::ShiftOverload => "overload heating on the route ≤ the allowed",
+            CheckKind::Thermal => "winding rise over the sink ≤ the limit's rise",
+            CheckKind::FanAllowedSpeed => "set-point ≤ the highest allowed (eq. 10–11)",
+            CheckKind::FanAccelTorque => "peak torque at the set-point ≥ run-up torque",
+            CheckKind::FanMaxSpeed => "set-point ≤ the motor's maximum speed",
+            CheckKind::FanRequiredSpeed => "set-point ≥ the speed the vehicle needs",
+            CheckKind::HydRmsPower => "continuous power ≥ RMS power (eq. 12)",
+            CheckKind::HydPeakPower => "peak power ≥ peak of the summed profile",
+            CheckKind::HydMaxSpeed => "pump speed ≤ the motor's maximum speed",
+            CheckKind::DutyPeakTorque => "peak torque ≥ torque at the tightest point",
+            CheckKind::DutyMaxSpeed => "highest speed of the cycle ≤ the motor's maximum",
+            CheckKind::BusVoltage => "highest voltage seen ≤ the motor's rated voltage",
+            CheckKind::Overload => "overload heating of the cycle ≤ the allowed",
+        }
+    }
+
     /// Whether the check judges a choice of the study's, not a limit of the motor: the fan
     /// set-point against the speed the vehicle needs (the sweep picks the set-point). Such a
     /// check is reported with its margin but named binding only when it fails.
@@ -346,7 +405,8 @@ impl Check {
         self.kind.unit()
     }
 
-    /// Relative margin `available/required − 1`: ≥ 0 passes. A zero requirement passes with
+    /// The one margin of every check: `(available − required) / required` (for a
+    /// [`Sense::Limit`]: `(limit − found) / found`), ≥ 0 passes. A zero requirement passes with
     /// an infinite margin; a NaN value gives a NaN margin (and fails).
     pub fn margin(&self) -> f64 {
         if self.required > 0.0 {
@@ -520,5 +580,20 @@ mod tests {
         assert_eq!(names.len(), CheckKind::ALL.len());
         // ALL is in the enum's order, so sorting by kind is sorting by column.
         assert!(CheckKind::ALL.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn smaller_is_better_checks_read_as_found_against_limit() {
+        assert_eq!(CheckKind::SpeedTracking.sense(), Sense::Limit);
+        assert_eq!(CheckKind::Thermal.sense().value_names(), ("found", "limit"));
+        assert_eq!(
+            CheckKind::GradeCont.sense().value_names(),
+            ("required", "available")
+        );
+        assert_eq!(Unit::Nm.typeset(), "N·m");
+        assert_eq!(Unit::Rpm.typeset(), "min⁻¹");
+        for k in CheckKind::ALL {
+            assert!(!k.describe().is_empty() && !k.unit().typeset().is_empty());
+        }
     }
 }
