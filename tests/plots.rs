@@ -5,7 +5,7 @@ mod common;
 
 use motorsizer::plots::figures::{self, Figure};
 use motorsizer::plots::{
-    PlotError, TractionTrace, decimate_min_max, gradeability_svg, pareto_svg,
+    ObjectiveAxis, PlotError, TractionTrace, decimate_min_max, gradeability_svg, pareto_figure,
     winding_temperature_svg,
 };
 use motorsizer::sim::{FanLoopParams, FanRunOptions, run_fan};
@@ -194,12 +194,10 @@ fn design_figures_have_titles_units_and_legends() {
         &figs,
         "pareto",
         &[
-            "total motor mass [kg]",
-            "mission energy [kWh]",
-            "feasible sets",
-            "Pareto front",
-            "min mass",
-            "min energy",
+            "set mass [kg]",
+            "energy per shift [kWh]",
+            "feasible sets (density)",
+            "Pareto front (rank)",
         ],
     );
     expect(
@@ -300,13 +298,21 @@ fn bad_data_give_errors_not_panics() {
         Err(PlotError::Invalid { .. })
     ));
 
+    let axes = [
+        ObjectiveAxis::new("a", "kg"),
+        ObjectiveAxis::new("b", "kWh"),
+    ];
     assert!(matches!(
-        pareto_svg(&[(1.0, 2.0)], &[3], &[]),
+        pareto_figure(&axes, &[vec![1.0, 2.0]], &[vec![1.0]]),
         Err(PlotError::Invalid { .. })
     ));
     assert!(matches!(
-        pareto_svg(&[], &[], &[]),
+        pareto_figure(&axes, &[], &[]),
         Err(PlotError::Empty { .. })
+    ));
+    assert!(matches!(
+        pareto_figure(&axes[..1], &[vec![1.0]], &[]),
+        Err(PlotError::Invalid { .. })
     ));
     assert!(winding_temperature_svg("m", &[(0.0, 20.0)], f64::NAN).is_err());
     let mut load = FanLoopParams::paper().load;
@@ -336,4 +342,86 @@ fn text_is_escaped_in_the_svg() {
             .any(|n| n.text().map(str::trim) == Some("a < b & \"c\""))
     );
     assert!(svg.contains("a &lt; b &amp; &quot;c&quot;"));
+}
+
+/// A rank label's box `(x0, y0, x1, y1)` from its `<rect>`.
+fn label_box(g: roxmltree::Node) -> (f64, f64, f64, f64) {
+    let r = g
+        .children()
+        .find(|n| n.has_tag_name("rect"))
+        .expect("label rect");
+    let a = |k: &str| -> f64 { r.attribute(k).unwrap().parse().unwrap() };
+    (a("x"), a("y"), a("x") + a("width"), a("y") + a("height"))
+}
+
+fn has_class(n: &roxmltree::Node, class: &str) -> bool {
+    n.attribute("class") == Some(class)
+}
+
+/// The front is a path through its sets sorted by the x objective, with one numbered marker
+/// and one label per set, labels apart, the feasible sets a density behind; three
+/// objectives give the three pairwise panels.
+#[test]
+fn the_pareto_figure_draws_the_front_with_numbered_apart_labels() {
+    let (axes, front, feasible) = common::pareto_input();
+    assert!(front.len() >= 8, "{}", front.len());
+    for (axes, panels) in [(axes.clone(), 1), (three(&axes), 3)] {
+        let n = axes.len();
+        let f3: Vec<Vec<f64>> = front.iter().map(|v| with_cost(v, n)).collect();
+        let e3: Vec<Vec<f64>> = feasible.iter().map(|v| with_cost(v, n)).collect();
+        let fig = pareto_figure(&axes, &f3, &e3).unwrap();
+        let doc = roxmltree::Document::parse(&fig.svg).unwrap();
+        let all = || doc.descendants();
+        let paths: Vec<_> = all().filter(|x| has_class(x, "pareto-front")).collect();
+        assert_eq!(paths.len(), panels);
+        for p in &paths {
+            let d = p.attribute("d").unwrap();
+            assert_eq!(d.matches(['M', 'L']).count(), front.len(), "{d}");
+            let xs: Vec<f64> = d
+                .split(['M', 'L'])
+                .filter(|t| !t.trim().is_empty())
+                .map(|t| t.trim().split(',').next().unwrap().parse().unwrap())
+                .collect();
+            assert!(xs.windows(2).all(|w| w[0] <= w[1]), "sorted by x: {xs:?}");
+        }
+        let markers: Vec<_> = all().filter(|x| has_class(x, "front-marker")).collect();
+        assert_eq!(markers.len(), panels * front.len());
+        let labels: Vec<_> = all().filter(|x| has_class(x, "front-label")).collect();
+        assert_eq!(labels.len(), panels * front.len());
+        let ranks: Vec<usize> = (labels.iter().take(front.len()))
+            .map(|l| l.attribute("data-rank").unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(ranks, (1..=front.len()).collect::<Vec<_>>());
+        let boxes: Vec<_> = labels.iter().map(|g| label_box(*g)).collect();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let apart = a.2 <= b.0 || b.2 <= a.0 || a.3 <= b.1 || b.3 <= a.1;
+                assert!(apart, "labels overlap: {a:?} {b:?}");
+            }
+        }
+        let density = all().filter(|x| has_class(x, "feasible-density")).count();
+        assert_eq!(density, panels);
+        let texts: Vec<String> = all()
+            .filter(|x| x.has_tag_name("text"))
+            .filter_map(|x| x.text().map(str::to_owned))
+            .collect();
+        for a in &axes {
+            assert!(texts.contains(&a.description()), "{texts:?}");
+        }
+    }
+}
+
+fn three(axes: &[ObjectiveAxis]) -> Vec<ObjectiveAxis> {
+    let mut a = axes.to_vec();
+    a.push(ObjectiveAxis::new("cost", "€"));
+    a
+}
+
+/// `v` with a third objective when `n` is 3.
+fn with_cost(v: &[f64], n: usize) -> Vec<f64> {
+    let mut v = v.to_vec();
+    if n == 3 {
+        v.push(1000.0 + 10.0 * v[0] - 20.0 * v[1]);
+    }
+    v
 }

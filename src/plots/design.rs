@@ -1,88 +1,13 @@
-//! Design plots: the Pareto front of the feasible sets, mission operating points on a motor's
-//! envelope, and the winding temperature over the periodic steady-state cycle.
+//! Design plots: mission operating points on a motor's envelope, and the winding temperature
+//! over the periodic steady-state cycle.
 
 use plotters::prelude::SeriesLabelPosition;
 
 use super::PlotError;
-use super::chart::{ChartSpec, Kind, Note, Place, Series, check_points, check_value, render};
-use super::style::{CONTEXT, LIMIT, MAX_SCATTER_POINTS, palette};
+use super::chart::{ChartSpec, Kind, Series, check_points, check_value, render};
+use super::style::{LIMIT, MAX_SCATTER_POINTS, palette};
 use crate::envelope::Envelope;
 use crate::units::rad_s_to_rpm;
-
-/// Pareto plot: every feasible set `(mass kg, energy kWh)` in grey, the front (`front`:
-/// indices into `points`) highlighted and joined by increasing mass, and labelled points
-/// (`labels`: index and text, e.g. "min mass", "min energy").
-pub fn pareto_svg(
-    points: &[(f64, f64)],
-    front: &[usize],
-    labels: &[(usize, String)],
-) -> Result<String, PlotError> {
-    check_points("feasible sets", points)?;
-    let index = |i: usize| -> Result<(f64, f64), PlotError> {
-        points.get(i).copied().ok_or_else(|| PlotError::Invalid {
-            what: "Pareto index".into(),
-            reason: format!("{i} is out of range for {} points", points.len()),
-        })
-    };
-    let mut front_pts = front
-        .iter()
-        .map(|&i| index(i))
-        .collect::<Result<Vec<_>, _>>()?;
-    front_pts.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.total_cmp(&a.1)));
-    let mut spec = ChartSpec::new(
-        "Pareto front — drive mass against mission energy",
-        "total motor mass [kg]",
-        "mission energy [kWh]",
-    );
-    spec.subtitle = Some(format!(
-        "{} feasible sets (grey), {} on the front",
-        points.len(),
-        front_pts.len()
-    ));
-    spec.legend = SeriesLabelPosition::UpperRight;
-    let all = if points.len() > MAX_SCATTER_POINTS {
-        Series {
-            kind: Kind::Density,
-            ..Series::points("feasible sets", points.to_vec(), CONTEXT, 2)
-        }
-    } else {
-        Series::points("feasible sets", points.to_vec(), CONTEXT, 2)
-    };
-    spec.series.push(all);
-    if !front_pts.is_empty() {
-        spec.series
-            .push(Series::line("Pareto front", front_pts.clone(), palette(1)));
-        spec.series.push(Series {
-            name: None,
-            ..Series::points("", front_pts, palette(1), 4)
-        });
-    }
-    let (x0, x1) = points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.0), b.max(p.0))
-        });
-    let (y0, y1) = points
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.1), b.max(p.1))
-        });
-    let (dx, dy) = ((x1 - x0).max(1e-9), (y1 - y0).max(1e-9));
-    spec.x_range = Some((x0 - 0.04 * dx, x1 + 0.04 * dx));
-    spec.y_range = Some((y0 - 0.06 * dy, y1 + 0.25 * dy));
-    for (i, text) in labels {
-        let (x, y) = index(*i)?;
-        spec.notes.push(Note {
-            x,
-            y,
-            text: text.clone(),
-            color: palette(0),
-            place: Place::AboveRight,
-            marker: true,
-        });
-    }
-    render(&spec)
-}
 
 /// Points of a motor envelope for drawing, `(min⁻¹, N·m)`, from 0 to the maximum speed.
 fn envelope_curve(env: &Envelope) -> Vec<(f64, f64)> {

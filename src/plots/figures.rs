@@ -3,7 +3,7 @@
 //! Each builder returns a [`Figure`] (`id` such as `"fig1"`, the title, the SVG). Library
 //! errors come back as [`PlotError::Data`] naming the figure.
 
-use super::design::{EnvelopePoints, envelope_points_svg, pareto_svg, winding_temperature_svg};
+use super::design::{EnvelopePoints, envelope_points_svg, winding_temperature_svg};
 use super::fan::{
     FanCurveModel, fan_characteristics_svg, fan_speed_response_svg, fan_torque_curves_svg,
     fan_torque_response_svg, load_curve,
@@ -333,19 +333,6 @@ pub fn fig9(scenario: &HydraulicScenario) -> Result<Figure, PlotError> {
         "fig9",
         "Fig. 9 — Peak powers of intermittent hydraulic drives",
         hydraulic_powers_svg(&data)?,
-    ))
-}
-
-/// The Pareto figure ([`pareto_svg`]).
-pub fn pareto(
-    points: &[(f64, f64)],
-    front: &[usize],
-    labels: &[(usize, String)],
-) -> Result<Figure, PlotError> {
-    Ok(Figure::new(
-        "pareto",
-        "Pareto front — drive mass against mission energy",
-        pareto_svg(points, front, labels)?,
     ))
 }
 

@@ -1,5 +1,6 @@
 //! SVG figures: every figure of the paper (Figs. 1–9) and the design plots (Pareto front,
-//! operating points on a motor's envelope, winding temperature), drawn with plotters.
+//! operating points on a motor's envelope, winding temperature), drawn with plotters (the
+//! Pareto front by hand, [`pareto_figure`], so that its parts carry classes).
 //!
 //! Two layers:
 //! - **plot functions** (`*_svg`) take plain data (slices of `(x, y)` points, names, limits)
@@ -23,11 +24,12 @@ mod fan;
 pub mod figures;
 mod hydraulic;
 mod map;
+mod pareto;
 pub mod style;
 mod traction;
 
 pub use decimate::decimate_min_max;
-pub use design::{EnvelopePoints, envelope_points_svg, pareto_svg, winding_temperature_svg};
+pub use design::{EnvelopePoints, envelope_points_svg, winding_temperature_svg};
 pub use fan::{
     FanCurveModel, fan_characteristics_svg, fan_speed_response_svg, fan_torque_curves_svg,
     fan_torque_response_svg,
@@ -35,6 +37,7 @@ pub use fan::{
 pub use figures::Figure;
 pub use hydraulic::{HydraulicPowers, hydraulic_powers_svg};
 pub use map::map_fit_svg;
+pub use pareto::{ObjectiveAxis, pareto_figure};
 pub use traction::{
     RouteTrace, TractionTrace, gradeability_svg, required_torque_svg, route_svg,
     traction_speed_svg, traction_torque_svg,
