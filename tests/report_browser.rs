@@ -118,7 +118,13 @@ fn svg_sizes(dom: &str) -> Vec<(f64, f64)> {
 #[test]
 fn report_renders_in_headless_chromium() {
     let rep = common::sample_report();
-    let expected_figures = rep.figures.len() + usize::from(rep.pareto.is_some());
+    let expected_figures = rep.figures.len()
+        + usize::from(rep.pareto.is_some())
+        + rep
+            .design_figures
+            .iter()
+            .map(|p| 1 + usize::from(p.reference.is_some()))
+            .sum::<usize>();
     assert!(expected_figures >= 12, "{expected_figures}");
     let html = report::html(&rep);
 
@@ -155,8 +161,9 @@ fn report_renders_in_headless_chromium() {
         );
     }
     for heading in [
+        "Chosen sets",
+        "Pareto front",
         "Study inputs",
-        "Best sets",
         "Drive checks",
         "Figures",
         "The paper's values beside ours",
@@ -212,8 +219,84 @@ fn report_renders_in_headless_chromium() {
     );
 }
 
+/// The text of a DOM dump as a reader sees it: the body without tags, the five escapes
+/// decoded.
+fn page_text(dom: &str) -> String {
+    let body = &dom[dom.find("<body").unwrap_or(0)..];
+    let mut text = String::with_capacity(body.len());
+    let mut in_tag = false;
+    for c in body.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' if in_tag => {
+                in_tag = false;
+                text.push(' ');
+            }
+            c if !in_tag => text.push(c),
+            _ => {}
+        }
+    }
+    text.replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&quot;", "\"")
+        .replace("&#39;", "'")
+        .replace("&amp;", "&")
+}
+
+/// The words of `text` that are a unit written as a file suffix: `nm`, `kw`, `kmh`, `pct` in
+/// any case, as whole words (a word is letters, digits and `_`, so the study's key
+/// `grade_cont_pct` is one word), except the typeset `kW`.
+fn suffix_units(text: &str) -> Vec<String> {
+    text.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .filter(|w| ["nm", "kw", "kmh", "pct"].contains(&w.to_lowercase().as_str()) && *w != "kW")
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The boxes `(left, top, right, bottom)` of the Pareto figure's rank labels as the browser
+/// lays them out: a copy of the page with a probe script (the report itself has none) that
+/// writes them into the DOM, read back from `--dump-dom`.
+fn label_boxes(dir: &Path, html: &str) -> Vec<[f64; 4]> {
+    const PROBE: &str = "<script>\
+        const b = [...document.querySelectorAll('.front-label')].map(e => {\
+          const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom].join(','); });\
+        const p = document.createElement('pre'); p.id = 'label-boxes';\
+        p.textContent = 'BOXES[' + b.join(';') + ']'; document.body.appendChild(p);\
+        </script>";
+    let probe = dir.join("probe.html");
+    let page = html.replacen("</body>", &format!("{PROBE}</body>"), 1);
+    std::fs::write(&probe, page).unwrap();
+    let url = format!("file://{}", probe.canonicalize().unwrap().display());
+    let dom = run_chromium(
+        dir,
+        &["--dump-dom".into(), "--window-size=1800,4000".into()],
+        &url,
+    );
+    let start = dom.find("BOXES[").expect("the probe ran") + 6;
+    let list = &dom[start..start + dom[start..].find(']').unwrap()];
+    list.split(';')
+        .filter(|b| !b.is_empty())
+        .map(|b| {
+            let v: Vec<f64> = b.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        })
+        .collect()
+}
+
+/// The rows of the table in the section `id`.
+fn section_rows(dom: &str, id: &str) -> usize {
+    let start = dom
+        .find(&format!("<section id=\"{id}\""))
+        .unwrap_or_else(|| panic!("section {id}"));
+    let section = &dom[start..start + dom[start..].find("</section>").unwrap()];
+    let table = &section[section.find("<table").expect("a table")..];
+    table.matches("<tr>").count() - 1
+}
+
 /// `motorsizer run` on the paper study leaves `report.html` and one SVG per figure under
-/// `plots/`; every SVG parses as XML, and the browser draws every figure of the page.
+/// `plots/`; every SVG parses as XML, and the browser draws every figure of the page. The
+/// page is for a design review: the chosen sets first, the front a path with a marker per
+/// front set and rank labels that do not overlap, and no unit written as a file suffix.
 #[test]
 fn a_run_leaves_a_report_whose_figures_render() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-run");
@@ -234,9 +317,21 @@ fn a_run_leaves_a_report_whose_figures_render() {
         ids.push(p.file_stem().unwrap().to_string_lossy().into_owned());
         svgs += 1;
     }
-    // Figs. 1–9, the Pareto front, and per motor of the lightest set its envelope and winding.
+    // Figs. 1–9 (1–4 of the chosen traction design and of the reference motor), the Pareto
+    // front, and per motor of the lightest set its envelope and winding.
     for id in [
-        "fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "pareto",
+        "fig1",
+        "fig2",
+        "fig3",
+        "fig4",
+        "fig1-reference",
+        "fig4-reference",
+        "fig5",
+        "fig6",
+        "fig7",
+        "fig8",
+        "fig9",
+        "pareto",
     ] {
         assert!(
             ids.iter().any(|i| i == id),
@@ -244,6 +339,8 @@ fn a_run_leaves_a_report_whose_figures_render() {
         );
     }
     let page = dir.join("report.html").canonicalize().unwrap();
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(!html.contains("<script"), "the report has no script");
     let dom = run_chromium(
         &dir,
         &["--dump-dom".into()],
@@ -253,4 +350,49 @@ fn a_run_leaves_a_report_whose_figures_render() {
     assert_eq!(sizes.len(), svgs, "every plot is on the page");
     assert!(sizes.iter().all(|(w, h)| *w > 0.0 && *h > 0.0));
     assert!(dom.contains("The paper's values beside ours"));
+
+    // The first section is the chosen sets.
+    let first = dom.find("<section").expect("a section");
+    assert!(
+        dom[first..].starts_with("<section id=\"chosen\"><h2>Chosen sets</h2>"),
+        "{}",
+        &dom[first..first + 80]
+    );
+    // The front: one path, one marker and one label per set of the table beside it.
+    let sets = section_rows(&dom, "pareto");
+    assert!(sets >= 1);
+    assert_eq!(dom.matches("<path class=\"pareto-front\"").count(), 1);
+    assert_eq!(dom.matches("class=\"front-marker\"").count(), sets);
+    for k in 1..=sets {
+        assert!(
+            dom.contains(&format!("class=\"front-marker\" data-rank=\"{k}\"")),
+            "marker {k}"
+        );
+    }
+    // No two rank labels overlap as the browser lays them out.
+    let boxes = label_boxes(&dir, &html);
+    assert_eq!(boxes.len(), sets);
+    for (i, a) in boxes.iter().enumerate() {
+        assert!(
+            a[2] > a[0] && a[3] > a[1],
+            "label {} has no box: {a:?}",
+            i + 1
+        );
+        for (j, b) in boxes.iter().enumerate().skip(i + 1) {
+            let apart = a[2] <= b[0] || b[2] <= a[0] || a[3] <= b[1] || b[3] <= a[1];
+            assert!(apart, "labels {} and {} overlap: {a:?} {b:?}", i + 1, j + 1);
+        }
+    }
+    // Units are typeset: no "nm", "kw", "kmh" or "pct" as a word.
+    let bad = suffix_units(&page_text(&dom));
+    assert!(bad.is_empty(), "units written as file suffixes: {bad:?}");
+}
+
+#[test]
+fn suffix_units_are_found_as_words_only() {
+    let text = page_text(
+        "<body><td>188.2 nm</td><td>9.7 kw, 50 KMH</td><td>15 pct</td>\
+                          <td>grade_cont_pct = 15</td><td>9.7 kW 188 N·m</td></body>",
+    );
+    assert_eq!(suffix_units(&text), ["nm", "kw", "KMH", "pct"]);
 }

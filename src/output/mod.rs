@@ -10,6 +10,7 @@ pub mod checks_csv;
 pub mod designs_csv;
 pub mod hash;
 pub mod identity;
+pub mod inputs_table;
 pub mod lock;
 pub mod pictures;
 pub mod simulation;

@@ -10,10 +10,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::check::Check;
+use crate::check::{Check, Sense};
 use crate::plots::figures::{self, Figure};
-use crate::plots::{EnvelopePoints, TractionTrace};
-use crate::report::{self, CheckRow, DriveChecks, PaperRow, Report, Table};
+use crate::plots::{EnvelopePoints, ObjectiveAxis, TractionTrace, pareto_figure};
+use crate::report::{self, CheckRow, ChosenSet, DriveChecks, FigurePair, PaperRow, Report, Table};
 use crate::run::{JudgedDesign, RunResult};
 use crate::sim::TractionTraceRow;
 use crate::study::{DriveKind, Study};
@@ -21,7 +21,7 @@ use crate::sweep::Outcome;
 use crate::units::{m_s_to_kmh, rad_s_to_rpm};
 
 use super::OutputError;
-use super::summary::{Summary, set_members};
+use super::summary::{SetSummary, Summary, set_members};
 
 fn render(e: impl std::fmt::Display) -> OutputError {
     OutputError::Serialize {
@@ -56,12 +56,29 @@ fn for_drive(mut f: Figure, drive: &str, first_of_kind: bool) -> Figure {
     f
 }
 
-/// The Pareto figure: every feasible set (as far as kept, at most 60 000) in grey, the front
-/// on top.
+/// The Pareto figure of today's objectives, set mass and energy per shift: the one adapter
+/// from the run's set front to [`pareto_figure`] (rank = place on the front, by mass).
 fn pareto(r: &RunResult) -> Result<Option<Figure>, OutputError> {
     if r.sets.front.is_empty() {
         return Ok(None);
     }
+    let axes = [
+        ObjectiveAxis::new("set mass", "kg"),
+        ObjectiveAxis::new("energy per shift", "kWh"),
+    ];
+    let front: Vec<Vec<f64>> = r.sets.front.iter().map(|p| vec![p.a, p.b]).collect();
+    let feasible: Vec<Vec<f64>> = feasible_sets(r)
+        .into_iter()
+        .map(|(a, b)| vec![a, b])
+        .collect();
+    Ok(Some(
+        pareto_figure(&axes, &front, &feasible).map_err(render)?,
+    ))
+}
+
+/// Every feasible set's (set mass, energy) as far as kept, at most 60 000: the sums of one
+/// feasible design per drive.
+fn feasible_sets(r: &RunResult) -> Vec<(f64, f64)> {
     let mut points: Vec<(f64, f64)> = vec![(0.0, 0.0)];
     for d in &r.sweep.drives {
         let mut next = Vec::new();
@@ -75,16 +92,7 @@ fn pareto(r: &RunResult) -> Result<Option<Figure>, OutputError> {
         }
         points = next;
     }
-    let first = points.len();
-    points.extend(r.sets.front.iter().map(|p| (p.a, p.b)));
-    let front: Vec<usize> = (first..points.len()).collect();
-    let mut labels = vec![(first, "min mass".to_string())];
-    if points.len() - 1 != first {
-        labels.push((points.len() - 1, "min energy".to_string()));
-    }
-    Ok(Some(
-        figures::pareto(&points, &front, &labels).map_err(render)?,
-    ))
+    points
 }
 
 /// The judged design of drive `d`: the minimum-mass set's member, else (traction) the
@@ -96,6 +104,117 @@ fn judged_of(r: &RunResult, d: usize) -> Option<&JudgedDesign> {
         .or(r.reference_designs.get(d).and_then(Option::as_ref))
 }
 
+/// Whether drive `d` is the first of its kind (its figures keep the paper's ids).
+fn first_of_kind(study: &Study, d: usize) -> bool {
+    let kind = study.drives[d].kind();
+    study.drives.iter().position(|x| x.kind() == kind) == Some(d)
+}
+
+/// Figs. 1–4 of traction drive `d` for `motor` at gear ratio `ratio`, with Figs. 3–4 from the
+/// cycle `judged` was judged on (if kept).
+fn traction_figures(
+    study: &Study,
+    t: &crate::study::TractionStudy,
+    motor: Option<&crate::catalog::Motor>,
+    ratio: f64,
+    judged: Option<&JudgedDesign>,
+) -> Result<Vec<Figure>, OutputError> {
+    let v = study
+        .vehicle
+        .as_ref()
+        .ok_or_else(|| render("a traction drive without a vehicle"))?;
+    let gearbox = crate::traction::Gearbox { ratio, ..t.gearbox };
+    let speed = m_s_to_kmh(t.requirements.cleaning_speed_m_s);
+    let grades = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
+    let top = m_s_to_kmh(t.requirements.top_speed_m_s);
+    let mut out = vec![
+        figures::fig1(v, &gearbox, motor, speed).map_err(render)?,
+        figures::fig2(v, &gearbox, motor, &grades, t.demand_accel_m_s2, top).map_err(render)?,
+    ];
+    if let Some(rows) = judged.and_then(|j| j.judged.traction_trace.as_deref()) {
+        let (f3, f4) =
+            figures::fig3_4(&traction_trace(rows, mission_name(t)), motor).map_err(render)?;
+        out.extend([f3, f4]);
+    }
+    Ok(out)
+}
+
+/// Figs. 1–4 of traction drive `d`: the chosen design's (the minimum-mass set's member, at its
+/// ratio) each beside the reference motor's at the nominal ratio. Without a feasible set, the
+/// reference motor's alone.
+fn traction_pairs(
+    study: &Study,
+    catalog: &crate::catalog::Catalog,
+    r: &RunResult,
+    d: usize,
+) -> Result<Vec<FigurePair>, OutputError> {
+    let DriveKind::Traction(t) = &study.drives[d].kind else {
+        return Ok(Vec::new());
+    };
+    let (name, first) = (&study.drives[d].name, first_of_kind(study, d));
+    let reference_motor = t.reference_motor.as_deref().and_then(|id| catalog.get(id));
+    let reference_judged = r.reference_designs.get(d).and_then(Option::as_ref);
+    let reference = match reference_motor {
+        Some(m) => traction_figures(study, t, Some(m), t.gearbox.ratio, reference_judged)?,
+        None => Vec::new(),
+    };
+    let reference_note = |f: Figure| {
+        let mut f = for_drive(f, name, first);
+        f.id = format!("{}-reference", f.id);
+        f.title = format!(
+            "{} · reference motor {} at i = {} (for comparison)",
+            f.title,
+            reference_motor.map_or("-", |m| m.id.as_str()),
+            number(t.gearbox.ratio)
+        );
+        f
+    };
+    let Some(j) = r.min_mass_judged.iter().find(|j| j.outcome.spec.drive == d) else {
+        return Ok(reference
+            .into_iter()
+            .map(|f| FigurePair {
+                chosen: reference_note(f),
+                reference: None,
+            })
+            .collect());
+    };
+    let ratio = j.outcome.spec.params.ratio().unwrap_or(t.gearbox.ratio);
+    let motor = &catalog.motors()[j.outcome.spec.motor];
+    let chosen = traction_figures(study, t, Some(motor), ratio, Some(j))?;
+    let mut reference: Vec<Option<Figure>> = reference.into_iter().map(Some).collect();
+    Ok(chosen
+        .into_iter()
+        .map(|f| {
+            let twin = reference
+                .iter_mut()
+                .find(|x| x.as_ref().is_some_and(|x| x.id == f.id));
+            let mut chosen = for_drive(f, name, first);
+            chosen.title = format!(
+                "{} · chosen: {} at i = {}",
+                chosen.title,
+                motor.id,
+                number(ratio)
+            );
+            FigurePair {
+                chosen,
+                reference: twin.and_then(Option::take).map(reference_note),
+            }
+        })
+        .collect())
+}
+
+/// A number for text: rounded to 4 significant digits (whole above 1000), shortest form.
+fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return "—".into();
+    }
+    if x.abs() >= 1000.0 {
+        return format!("{x:.0}");
+    }
+    let rounded: f64 = format!("{x:.3e}").parse().unwrap_or(x);
+    format!("{rounded}")
+}
+
 /// The figures of the paper for drive `d`.
 fn paper_figures(
     study: &Study,
@@ -104,29 +223,12 @@ fn paper_figures(
     d: usize,
 ) -> Result<Vec<Figure>, OutputError> {
     let drive = &study.drives[d];
-    let first = study.drives.iter().position(|x| x.kind() == drive.kind()) == Some(d);
+    let first = first_of_kind(study, d);
     let judged = judged_of(r, d);
     let motor = judged.map(|j| &catalog.motors()[j.outcome.spec.motor]);
     let mut out = Vec::new();
     match &drive.kind {
-        DriveKind::Traction(t) => {
-            let v = study
-                .vehicle
-                .as_ref()
-                .expect("a traction study has a vehicle");
-            let reference = t.reference_motor.as_deref().and_then(|id| catalog.get(id));
-            let speed = m_s_to_kmh(t.requirements.cleaning_speed_m_s);
-            out.push(figures::fig1(v, &t.gearbox, reference, speed).map_err(render)?);
-            let grades = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
-            let top = m_s_to_kmh(t.requirements.top_speed_m_s);
-            let f2 = figures::fig2(v, &t.gearbox, reference, &grades, t.demand_accel_m_s2, top);
-            out.push(f2.map_err(render)?);
-            if let Some(rows) = judged.and_then(|j| j.judged.traction_trace.as_deref()) {
-                let (f3, f4) = figures::fig3_4(&traction_trace(rows, mission_name(t)), motor)
-                    .map_err(render)?;
-                out.extend([f3, f4]);
-            }
-        }
+        DriveKind::Traction(_) => {}
         DriveKind::Fan(f) => {
             let rated = rad_s_to_rpm(f.rated_speed_rad_s);
             let (f5, f6) = figures::fig5_6(&f.load, rated, motor).map_err(render)?;
@@ -189,25 +291,58 @@ fn member_figures(
     Ok(out)
 }
 
-/// Every figure of the run, in report order (the Pareto figure first, if any).
+/// The figures of a run, grouped as the report shows them.
+#[derive(Debug, Clone, Default)]
+pub struct RunFigures {
+    /// Figs. 1–4 of each traction drive: the chosen design's beside the reference motor's.
+    pub design: Vec<FigurePair>,
+    /// The Pareto front of the sets.
+    pub pareto: Option<Figure>,
+    /// The rest: the route, the other drives' figures, each chosen member's envelope and
+    /// winding temperature.
+    pub other: Vec<Figure>,
+}
+
+impl RunFigures {
+    /// Every figure, in report order.
+    pub fn all(&self) -> impl Iterator<Item = &Figure> {
+        self.design
+            .iter()
+            .flat_map(|p| std::iter::once(&p.chosen).chain(&p.reference))
+            .chain(&self.pareto)
+            .chain(&self.other)
+    }
+}
+
+/// Every figure of the run.
 pub fn figures(
     study: &Study,
     catalog: &crate::catalog::Catalog,
     r: &RunResult,
-) -> Result<Vec<Figure>, OutputError> {
-    let mut out: Vec<Figure> = pareto(r)?.into_iter().collect();
-    out.extend(route_figure(study)?);
+) -> Result<RunFigures, OutputError> {
+    let mut out = RunFigures {
+        pareto: pareto(r)?,
+        ..RunFigures::default()
+    };
+    out.other.extend(route_figure(study)?);
     for d in 0..study.drives.len() {
-        out.extend(paper_figures(study, catalog, r, d)?);
+        out.design.extend(traction_pairs(study, catalog, r, d)?);
+        out.other.extend(paper_figures(study, catalog, r, d)?);
     }
     for j in &r.min_mass_judged {
-        out.extend(member_figures(study, catalog, j)?);
+        out.other.extend(member_figures(study, catalog, j)?);
     }
     Ok(out)
 }
 
+/// A check value with its unit, e.g. "188.2 N·m".
+fn value(c: &Check, v: f64) -> String {
+    format!("{} {}", number(v), c.unit().typeset())
+}
+
+/// The rows of a design's checks: capacities read "required, available", limits "found,
+/// limit" ([`crate::check::Sense`]), margins capped ([`report::margin_text`]).
 fn check_rows(o: &Outcome) -> Vec<CheckRow> {
-    let fmt = |c: &Check, v: f64| format!("{v:.3} {}", c.unit().typeset());
     o.checks
         .iter()
         .map(|c| CheckRow {
@@ -217,86 +352,139 @@ fn check_rows(o: &Outcome) -> Vec<CheckRow> {
                 .collect::<Vec<_>>()
                 .join(", "),
             check: c.name().to_string(),
-            required: fmt(c, c.required),
-            available: fmt(c, c.available),
-            margin: format!("{:+.1} %", 100.0 * c.margin()),
+            asks: c.kind.describe().to_string(),
+            limit: c.kind.sense() == Sense::Limit,
+            required: value(c, c.required),
+            available: value(c, c.available),
+            margin: report::margin_text(c.margin()),
             passed: c.passed(),
         })
         .collect()
 }
 
-/// The leaves of a JSON value as (dotted key, text), in order.
-fn leaves(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
-    match v {
-        serde_json::Value::Object(o) => {
-            for (k, x) in o {
-                let key = if prefix.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{prefix}.{k}")
-                };
-                leaves(&key, x, out);
-            }
-        }
-        serde_json::Value::Null => {}
-        x => out.push((
-            prefix.to_string(),
-            x.to_string().trim_matches('"').to_string(),
-        )),
+/// A design's parameters as text: the gear ratio, or the fan's set-point and governing
+/// damper duty, or "—".
+fn parameters_text(o: &Outcome) -> String {
+    match crate::output::designs_csv::parameters(&o.spec) {
+        (Some(i), ..) => format!("i = {}", number(i)),
+        (None, Some(sp), Some(open), Some(period)) => format!(
+            "{} min⁻¹; governing damper duty {} open, period {} s",
+            number(sp),
+            number(open),
+            number(period)
+        ),
+        _ => "—".into(),
     }
 }
 
-/// A member's parameters as text: ratio, set-point and governing duty, or nothing.
-fn member_parameters(m: &super::summary::Member) -> String {
-    let opt = |v: Option<f64>, p: usize| v.map(|x| format!("{x:.p$}"));
-    match (
-        opt(m.gear_ratio, 2),
-        opt(m.set_point_rpm, 0),
-        m.open_fraction,
-        m.period_s,
-    ) {
-        (Some(r), _, _, _) => format!("i = {r}"),
-        (None, Some(sp), Some(o), Some(p)) => format!("{sp} min⁻¹, duty {o:.2} / {p:.0} s"),
-        _ => "-".into(),
+/// A member in a few words: its motor and its ratio or set-point.
+fn short_parameters(o: &Outcome) -> String {
+    match crate::output::designs_csv::parameters(&o.spec) {
+        (Some(i), ..) => format!("{} · i = {}", o.motor_id, number(i)),
+        (None, Some(sp), ..) => format!("{} · {} min⁻¹", o.motor_id, number(sp)),
+        _ => o.motor_id.clone(),
     }
 }
 
-/// The table of the best sets: the totals, then per drive its motor and parameters.
-fn best_sets_table(study: &Study, s: &Summary) -> Table {
+/// The sets of the Pareto front by rank: objectives with units, then each drive's motor and
+/// parameters.
+fn front_table(study: &Study, r: &RunResult) -> Table {
     let mut headers: Vec<String> = [
-        "set",
-        "mass [kg]",
-        "energy [kWh/shift]",
+        "rank",
+        "set mass [kg]",
+        "energy per shift [kWh]",
         "motors [kg]",
         "battery [kg]",
     ]
     .map(String::from)
     .to_vec();
     for d in &study.drives {
-        headers.push(format!("{} ({})", d.name, d.kind().as_str()));
-        headers.push(format!("{} parameters", d.name));
+        headers.push(format!("{} motor", d.name));
     }
-    let rows = [
-        ("min mass", &s.best_sets.min_mass),
-        ("min energy", &s.best_sets.min_energy),
+    let rows = (r.sets.front.iter().enumerate())
+        .filter_map(|(k, p)| {
+            let s = SetSummary::of(study, r, p)?;
+            let members = set_members(r, &p.key)?;
+            let mut row = vec![
+                (k + 1).to_string(),
+                format!("{:.1}", s.mass_kg),
+                format!("{:.2}", s.energy_kwh),
+                format!("{:.1}", s.motor_mass_kg),
+                format!("{:.1}", s.battery_mass_kg),
+            ];
+            row.extend(members.iter().map(|o| short_parameters(o)));
+            Some(row)
+        })
+        .collect();
+    Table { headers, rows }
+}
+
+/// The chosen sets: the minimum of each objective (one entry when both are one set).
+fn chosen_sets(study: &Study, r: &RunResult) -> Vec<ChosenSet> {
+    let n = r.sets.front.len();
+    let mut picks = vec![("Minimum set mass", 0)];
+    if n > 1 {
+        picks.push(("Minimum energy per shift", n - 1));
+    } else {
+        picks[0].0 = "Minimum set mass and minimum energy per shift";
+    }
+    (picks.into_iter())
+        .filter_map(|(title, k)| {
+            let p = r.sets.front.get(k)?;
+            let s = SetSummary::of(study, r, p)?;
+            Some(ChosenSet {
+                title: title.into(),
+                totals: format!(
+                    "set mass {:.1} kg (motors {:.1} kg, battery {:.1} kg) · energy per shift \
+                     {:.2} kWh · rank {} of the {n} sets on the front",
+                    s.mass_kg,
+                    s.motor_mass_kg,
+                    s.battery_mass_kg,
+                    s.energy_kwh,
+                    k + 1
+                ),
+                members: members_table(study, &set_members(r, &p.key)?),
+            })
+        })
+        .collect()
+}
+
+/// Per member of a set: drive, motor, parameters, binding check with its margin, the next
+/// smallest margins.
+fn members_table(study: &Study, members: &[&Outcome]) -> Table {
+    let headers = [
+        "drive",
+        "motor",
+        "ratio / set-point",
+        "binding check",
+        "its margin",
+        "next smallest margins",
     ]
-    .into_iter()
-    .filter_map(|(n, b)| {
-        let b = b.as_ref()?;
-        let mut row = vec![
-            n.to_string(),
-            format!("{:.1}", b.mass_kg),
-            format!("{:.2}", b.energy_kwh),
-            format!("{:.1}", b.motor_mass_kg),
-            format!("{:.1}", b.battery_mass_kg),
-        ];
-        for m in &b.members {
-            row.push(m.motor_id.clone());
-            row.push(member_parameters(m));
-        }
-        Some(row)
-    })
-    .collect();
+    .map(String::from)
+    .to_vec();
+    let rows = members
+        .iter()
+        .map(|o| {
+            let binding = crate::check::binding_limit(&o.checks);
+            let mut rest: Vec<&Check> = (o.checks.iter())
+                .filter(|c| Some(c.kind) != binding.map(|b| b.kind))
+                .collect();
+            rest.sort_by(|a, b| a.margin().total_cmp(&b.margin()));
+            let next: Vec<String> = (rest.iter().take(3))
+                .map(|c| format!("{} {}", c.name(), report::margin_text(c.margin())))
+                .collect();
+            vec![
+                study.drives[o.spec.drive].name.clone(),
+                o.motor_id.clone(),
+                parameters_text(o),
+                binding.map_or("—".into(), |c| {
+                    format!("{} ({})", c.name(), c.kind.describe())
+                }),
+                binding.map_or("—".into(), |c| report::margin_text(c.margin())),
+                next.join(", "),
+            ]
+        })
+        .collect();
     Table { headers, rows }
 }
 
@@ -476,18 +664,18 @@ fn file_name(p: &Path) -> String {
     )
 }
 
-/// The report page of a run.
-pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -> Report {
-    let mut figures = figures;
-    let pareto = match figures.first() {
-        Some(f) if f.id == "pareto" => Some(figures.remove(0)),
-        _ => None,
-    };
-    let mut inputs = Vec::new();
-    if let Ok(v) = serde_json::to_value(&s.inputs) {
-        leaves("", &v, &mut inputs);
-    }
+/// Each chosen set's members' checks, then each traction drive's reference motor's.
+fn all_checks(study: &Study, r: &RunResult) -> Vec<DriveChecks> {
     let mut checks = Vec::new();
+    for c in chosen_keys(r) {
+        for o in set_members(r, &c.1).unwrap_or_default() {
+            checks.push(DriveChecks {
+                drive: format!("{} ({})", study.drives[o.spec.drive].name, c.0),
+                motor: format!("{}, {}", o.motor_id, parameters_text(o)),
+                rows: check_rows(o),
+            });
+        }
+    }
     for (d, j) in r.reference_designs.iter().enumerate() {
         if let Some(j) = j {
             checks.push(DriveChecks {
@@ -500,16 +688,25 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
             });
         }
     }
-    if let Some(members) = r.sets.min_mass().and_then(|p| set_members(r, &p.key)) {
-        for o in members {
-            checks.push(DriveChecks {
-                drive: format!("{} (minimum-mass set)", study.drives[o.spec.drive].name),
-                motor: o.motor_id.clone(),
-                rows: check_rows(o),
-            });
-        }
+    checks
+}
+
+/// The chosen sets' names and keys: minimum mass, then minimum energy if it is another set.
+fn chosen_keys(r: &RunResult) -> Vec<(&'static str, crate::optim::sets::SetKey)> {
+    let mut out: Vec<_> = (r.sets.min_mass().into_iter())
+        .map(|p| ("minimum set mass", p.key.clone()))
+        .collect();
+    if let Some(p) = r.sets.min_energy()
+        && r.sets.front.len() > 1
+    {
+        out.push(("minimum energy per shift", p.key.clone()));
     }
-    let paper = s.paper_comparison.as_ref().map(|rows| {
+    out
+}
+
+/// The paper's values beside ours (the paper study only).
+fn paper_rows(s: &Summary) -> Option<Vec<PaperRow>> {
+    s.paper_comparison.as_ref().map(|rows| {
         rows.iter()
             .map(|c| PaperRow {
                 key: c.key.to_string(),
@@ -524,17 +721,23 @@ pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: Vec<Figure>) -
                 agrees: c.agrees,
             })
             .collect()
-    });
+    })
+}
+
+/// The report page of a run.
+pub fn report(study: &Study, r: &RunResult, s: &Summary, figures: RunFigures) -> Report {
     Report {
         title: study.name.clone(),
         description: study.description.clone(),
-        inputs,
+        chosen: chosen_sets(study, r),
+        design_figures: figures.design,
+        inputs: super::inputs_table::input_rows(study),
         duty: duty_tables(study, r),
-        best_sets: best_sets_table(study, s),
-        pareto,
-        checks,
-        figures,
-        paper,
+        best_sets: front_table(study, r),
+        pareto: figures.pareto,
+        checks: all_checks(study, r),
+        figures: figures.other,
+        paper: paper_rows(s),
         footer: format!(
             "motorsizer {} · {} designs · the paper's errata are in docs/paper-errata.md",
             env!("CARGO_PKG_VERSION"),
@@ -553,7 +756,7 @@ pub fn write(
 ) -> Result<Vec<PathBuf>, OutputError> {
     let figs = figures(study, catalog, r)?;
     let mut written = Vec::new();
-    for f in &figs {
+    for f in figs.all() {
         let p = dir.join("plots").join(format!("{}.svg", f.id));
         super::atomic_write(&p, f.svg.as_bytes())?;
         written.push(p);

@@ -7,9 +7,15 @@
 //! as markup after a check that they are a single `<svg>` element without scripts
 //! ([`embeddable_svg`]).
 //!
-//! Sections, in order: the study's inputs, the best sets, the Pareto plot, each drive's
-//! checks with their margins, the other figures, and — for the paper study — the paper's
-//! values beside ours.
+//! Sections, in order, for a design review: (1) the chosen sets (each drive's motor, its
+//! ratio or set-point, its margins and binding check); (2) their figures (the chosen traction
+//! design's Figs. 1–4 beside the reference motor's) and the Pareto front with its table;
+//! (3) the study's inputs in its own names and units; (4) the rest: the duty, every check of
+//! every chosen set, the other figures and — for the paper study — the paper's values beside
+//! ours.
+//!
+//! A margin is shown by [`margin_text`]: signed, in %, capped at "> +100 %" where a larger
+//! number says nothing more.
 
 use std::fmt::Write as _;
 
@@ -25,13 +31,18 @@ pub struct Table {
 }
 
 /// One check of one drive (e.g. "continuous torque ≥ RMS torque").
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct CheckRow {
-    /// What is checked.
+    /// What is checked (its name in the result files).
     pub check: String,
-    /// What the drive needs, with unit.
+    /// What it asks, as a person reads it.
+    pub asks: String,
+    /// Whether it is a limit (smaller is better): `required` is then the value found and
+    /// `available` the limit, and the report names them so.
+    pub limit: bool,
+    /// What the drive needs (a limit: the value found), with unit.
     pub required: String,
-    /// What the motor offers, with unit.
+    /// What the motor offers (a limit: the limit), with unit.
     pub available: String,
     /// The margin, with unit or percent.
     pub margin: String,
@@ -68,6 +79,39 @@ pub struct PaperRow {
     pub agrees: bool,
 }
 
+/// One chosen set (e.g. the minimum of one objective): its totals and its members.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ChosenSet {
+    /// What it is, e.g. "Minimum set mass".
+    pub title: String,
+    /// Its objectives with units, e.g. "set mass 1213.4 kg · energy per shift 61.2 kWh".
+    pub totals: String,
+    /// Per drive: motor, ratio or set-point, binding check and margins.
+    pub members: Table,
+}
+
+/// A figure of the chosen design with, for comparison, the same figure of the reference
+/// motor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigurePair {
+    /// The chosen design's figure.
+    pub chosen: Figure,
+    /// The reference motor's figure, if the drive names one.
+    pub reference: Option<Figure>,
+}
+
+/// One input of the study: its key as written, its value, its unit (typeset; empty when
+/// the key has none).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InputRow {
+    /// The key in the study's own names, e.g. `vehicle.mass_kg`, `drive "fan" · duty.period_s`.
+    pub key: String,
+    /// The value as written.
+    pub value: String,
+    /// The unit, e.g. "kg".
+    pub unit: String,
+}
+
 /// Everything on the report page.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Report {
@@ -75,9 +119,13 @@ pub struct Report {
     pub title: String,
     /// One-line description under the title.
     pub description: String,
-    /// The study's inputs, key and value.
-    pub inputs: Vec<(String, String)>,
-    /// The best sets.
+    /// Section 1: the chosen sets.
+    pub chosen: Vec<ChosenSet>,
+    /// Section 2: the chosen traction design's figures, each beside the reference motor's.
+    pub design_figures: Vec<FigurePair>,
+    /// The study's inputs.
+    pub inputs: Vec<InputRow>,
+    /// The sets of the Pareto front: rank, objectives, members.
     pub best_sets: Table,
     /// The Pareto plot, if any.
     pub pareto: Option<Figure>,
@@ -182,7 +230,7 @@ th { background: var(--band); font-weight: 600; }
 tbody tr:nth-child(even) { background: #fafbfc; }
 td.num { font-variant-numeric: tabular-nums; }
 table.kv { width: auto; min-width: 50%; }
-table.kv th { width: 18em; }
+table.kv tbody th { font-weight: 400; }
 .pass { color: var(--ok); font-weight: 600; }
 .fail { color: var(--bad); font-weight: 600; }
 .empty { color: var(--muted); font-style: italic; }
@@ -190,9 +238,16 @@ table.kv th { width: 18em; }
 figure { margin: 0; border: 1px solid var(--line); border-radius: 6px; padding: 8px; background: #fff; width: 100%; max-width: 880px; }
 figure svg { display: block; width: 100%; height: auto; }
 figcaption { font-size: 13px; color: var(--muted); padding: 4px 4px 0; }
+.pair { display: flex; flex-wrap: wrap; gap: 18px; align-items: flex-start; margin-bottom: 18px; }
+.pair > figure { flex: 1 1 600px; }
+.beside { flex: 1 1 560px; max-width: 900px; overflow-x: auto; }
+.beside td { white-space: nowrap; }
+.totals { margin: 0 0 4px; font-weight: 600; }
+.note { color: var(--muted); font-size: 13px; }
+code { font-size: 13px; }
 footer { color: var(--muted); font-size: 12px; border-top: 1px solid var(--line); margin-top: 36px; padding-top: 10px; }
 @media (max-width: 860px) { .figures { grid-template-columns: 1fr; } main { padding: 8px 12px 32px; } }
-@media print { nav { display: none; } .figures { display: block; } figure { break-inside: avoid; margin-bottom: 12px; } }
+@media print { nav { display: none; } .figures, .pair { display: block; } figure { break-inside: avoid; margin-bottom: 12px; } }
 "#;
 
 fn status(passed: bool, yes: &str, no: &str) -> String {
@@ -257,31 +312,44 @@ fn figure(out: &mut String, f: &Figure) {
     );
 }
 
+/// A margin as a person reads it: signed, in %, capped at "> +100 %" (a margin beyond that
+/// says only "far from binding"); "—" when it is not a number.
+pub fn margin_text(margin: f64) -> String {
+    if margin.is_nan() {
+        "—".into()
+    } else if margin > 1.0 {
+        "> +100 %".into()
+    } else {
+        let pct = 100.0 * margin;
+        let sign = if pct < 0.0 && format!("{:.1}", pct.abs()) != "0.0" {
+            "−"
+        } else {
+            "+"
+        };
+        format!("{sign}{:.1} %", pct.abs())
+    }
+}
+
 /// The whole report page as one self-contained HTML document.
 pub fn html(report: &Report) -> String {
-    let mut o = String::with_capacity(
-        64 * 1024 + report.figures.iter().map(|f| f.svg.len()).sum::<usize>(),
+    let figs = report.figures.iter().chain(
+        report
+            .design_figures
+            .iter()
+            .flat_map(|p| std::iter::once(&p.chosen).chain(&p.reference)),
     );
+    let mut o = String::with_capacity(64 * 1024 + figs.map(|f| f.svg.len()).sum::<usize>());
     head_and_nav(&mut o, report);
+    chosen_section(&mut o, &report.chosen);
+    design_section(&mut o, &report.design_figures);
+    pareto_section(&mut o, report);
     inputs_section(&mut o, report);
-
-    o.push_str("<section id=\"best\"><h2>Best sets</h2>\n");
-    table(&mut o, &report.best_sets);
-    o.push_str("</section>\n");
-
-    if let Some(p) = &report.pareto {
-        o.push_str("<section id=\"pareto\"><h2>Pareto front</h2>\n<div class=\"figures\">\n");
-        figure(&mut o, p);
-        o.push_str("</div>\n</section>\n");
-    }
-
     duty_section(&mut o, &report.duty);
     checks_section(&mut o, &report.checks);
     figures_section(&mut o, &report.figures);
     if let Some(rows) = &report.paper {
         paper_section(&mut o, rows);
     }
-
     let _ = writeln!(
         o,
         "<footer>{}</footer>\n</main>\n</body>\n</html>",
@@ -314,10 +382,14 @@ fn head_and_nav(o: &mut String, report: &Report) {
         escape(title),
         escape(&report.description)
     );
-    o.push_str("<nav><a href=\"#inputs\">Inputs</a><a href=\"#best\">Best sets</a>");
+    o.push_str("<nav><a href=\"#chosen\">Chosen sets</a>");
+    if !report.design_figures.is_empty() {
+        o.push_str("<a href=\"#design\">Chosen design's figures</a>");
+    }
     if report.pareto.is_some() {
         o.push_str("<a href=\"#pareto\">Pareto front</a>");
     }
+    o.push_str("<a href=\"#inputs\">Inputs</a>");
     if !report.duty.is_empty() {
         o.push_str("<a href=\"#duty\">Duty</a>");
     }
@@ -328,22 +400,84 @@ fn head_and_nav(o: &mut String, report: &Report) {
     o.push_str("</nav>\n<main>\n");
 }
 
-/// The study inputs as a key–value table.
+/// Section 1: each chosen set, its totals and its members.
+fn chosen_section(o: &mut String, chosen: &[ChosenSet]) {
+    o.push_str("<section id=\"chosen\"><h2>Chosen sets</h2>\n");
+    if chosen.is_empty() {
+        o.push_str("<p class=\"empty\">No feasible set.</p>\n");
+    }
+    for c in chosen {
+        let _ = writeln!(
+            o,
+            "<h3>{}</h3>\n<p class=\"totals\">{}</p>",
+            escape(&c.title),
+            escape(&c.totals)
+        );
+        table(o, &c.members);
+    }
+    o.push_str(
+        "<p class=\"note\">Margin = (available − required) / required; for a limit \
+         (smaller is better) = (limit − found) / found. Shown capped at &gt; +100 %.</p>\n\
+         </section>\n",
+    );
+}
+
+/// Section 2: the chosen design's figures, each beside the reference motor's.
+fn design_section(o: &mut String, pairs: &[FigurePair]) {
+    if pairs.is_empty() {
+        return;
+    }
+    o.push_str(
+        "<section id=\"design\"><h2>Figures of the chosen traction design</h2>\n\
+         <p class=\"note\">Left: the chosen design. Right: the reference motor, for comparison.</p>\n",
+    );
+    for p in pairs {
+        o.push_str("<div class=\"pair\">\n");
+        figure(o, &p.chosen);
+        if let Some(r) = &p.reference {
+            figure(o, r);
+        }
+        o.push_str("</div>\n");
+    }
+    o.push_str("</section>\n");
+}
+
+/// The Pareto front with the table of its sets beside it.
+fn pareto_section(o: &mut String, report: &Report) {
+    o.push_str("<section id=\"pareto\"><h2>Pareto front</h2>\n<div class=\"pair\">\n");
+    if let Some(p) = &report.pareto {
+        figure(o, p);
+    }
+    o.push_str("<div class=\"beside\">\n");
+    table(o, &report.best_sets);
+    o.push_str("</div>\n</div>\n</section>\n");
+}
+
+/// The study inputs: key as written, value, unit.
 fn inputs_section(o: &mut String, report: &Report) {
     o.push_str("<section id=\"inputs\"><h2>Study inputs</h2>\n");
     if report.inputs.is_empty() {
         o.push_str("<p class=\"empty\">None.</p>\n");
     } else {
-        o.push_str("<table class=\"kv\"><tbody>\n");
-        for (k, v) in &report.inputs {
-            let _ = writeln!(o, "<tr><th>{}</th><td>{}</td></tr>", escape(k), escape(v));
+        o.push_str(
+            "<table class=\"kv\"><thead><tr><th>key (as in the study)</th><th>value</th>\
+             <th>unit</th></tr></thead><tbody>\n",
+        );
+        for r in &report.inputs {
+            let _ = writeln!(
+                o,
+                "<tr><th><code>{}</code></th><td class=\"num\">{}</td><td>{}</td></tr>",
+                escape(&r.key),
+                escape(&r.value),
+                escape(&r.unit)
+            );
         }
         o.push_str("</tbody></table>\n");
     }
     o.push_str("</section>\n");
 }
 
-/// Each drive's checks with their margins and verdicts.
+/// The duty: each load case and the shift's route, as titled tables.
 fn duty_section(o: &mut String, duty: &[(String, Table)]) {
     if duty.is_empty() {
         return;
@@ -356,6 +490,7 @@ fn duty_section(o: &mut String, duty: &[(String, Table)]) {
     o.push_str("</section>\n");
 }
 
+/// Each drive's checks with their margins and verdicts: capacities, then limits.
 fn checks_section(o: &mut String, checks: &[DriveChecks]) {
     o.push_str("<section id=\"checks\"><h2>Drive checks</h2>\n");
     if checks.is_empty() {
@@ -370,26 +505,44 @@ fn checks_section(o: &mut String, checks: &[DriveChecks]) {
             escape(&d.motor),
             status(all, "all checks pass", "a check fails")
         );
-        o.push_str(
-            "<table>\n<thead><tr><th>check</th><th>required</th><th>available</th>\
-             <th>margin</th><th>result</th><th>rests on assumed values</th></tr></thead>\n<tbody>\n",
-        );
-        for r in &d.rows {
-            let _ = writeln!(
-                o,
-                "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
-                 <td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
-                escape(&r.check),
-                escape(&r.required),
-                escape(&r.available),
-                escape(&r.margin),
-                status(r.passed, "pass", "fail"),
-                escape(&r.assumed)
-            );
+        for limit in [false, true] {
+            check_table(o, d.rows.iter().filter(|r| r.limit == limit), limit);
         }
-        o.push_str("</tbody>\n</table>\n");
     }
     o.push_str("</section>\n");
+}
+
+/// The checks of one sense: capacities (required, available) or limits (found, limit).
+fn check_table<'a>(o: &mut String, rows: impl Iterator<Item = &'a CheckRow>, limit: bool) {
+    let mut rows = rows.peekable();
+    if rows.peek().is_none() {
+        return;
+    }
+    let (a, b, margin) = if limit {
+        ("found", "limit", "(limit − found) / found")
+    } else {
+        ("required", "available", "(available − required) / required")
+    };
+    let _ = writeln!(
+        o,
+        "<table class=\"checks\">\n<thead><tr><th>check</th><th>asks</th><th>{a}</th><th>{b}</th>\
+         <th>margin {margin}</th><th>result</th><th>rests on assumed values</th></tr></thead>\n<tbody>"
+    );
+    for r in rows {
+        let _ = writeln!(
+            o,
+            "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
+             <td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&r.check),
+            escape(&r.asks),
+            escape(&r.required),
+            escape(&r.available),
+            escape(&r.margin),
+            status(r.passed, "pass", "fail"),
+            escape(&r.assumed)
+        );
+    }
+    o.push_str("</tbody>\n</table>\n");
 }
 
 /// The other figures.
@@ -457,14 +610,33 @@ mod tests {
     #[test]
     fn html_escapes_every_string_and_refuses_bad_svg() {
         let evil = "<img src=x onerror=alert(1)> & \"'";
+        let fig = |id: &str| Figure {
+            id: id.into(),
+            title: evil.into(),
+            svg: "<svg width=\"10\" height=\"10\"></svg>".into(),
+        };
+        let cells = || Table {
+            headers: vec![evil.into()],
+            rows: vec![vec![evil.into(), evil.into()]],
+        };
         let r = Report {
             title: evil.into(),
             description: evil.into(),
-            inputs: vec![(evil.into(), evil.into())],
-            best_sets: Table {
-                headers: vec![evil.into()],
-                rows: vec![vec![evil.into(), evil.into()]],
-            },
+            chosen: vec![ChosenSet {
+                title: evil.into(),
+                totals: evil.into(),
+                members: cells(),
+            }],
+            design_figures: vec![FigurePair {
+                chosen: fig("fig1"),
+                reference: Some(fig("fig1-reference")),
+            }],
+            inputs: vec![InputRow {
+                key: evil.into(),
+                value: evil.into(),
+                unit: evil.into(),
+            }],
+            best_sets: cells(),
             pareto: None,
             duty: vec![(
                 evil.into(),
@@ -477,20 +649,18 @@ mod tests {
                 drive: evil.into(),
                 motor: evil.into(),
                 rows: vec![CheckRow {
-                    assumed: String::new(),
                     check: evil.into(),
+                    asks: evil.into(),
+                    limit: true,
                     required: evil.into(),
                     available: evil.into(),
                     margin: evil.into(),
                     passed: false,
+                    assumed: String::new(),
                 }],
             }],
             figures: vec![
-                Figure {
-                    id: "ok".into(),
-                    title: evil.into(),
-                    svg: "<svg width=\"10\" height=\"10\"></svg>".into(),
-                },
+                fig("ok"),
                 Figure {
                     id: "bad\"id".into(),
                     title: "bad".into(),
@@ -510,12 +680,32 @@ mod tests {
         assert!(!page.contains("<img"), "unescaped text");
         assert!(!page.contains("<script"), "script embedded");
         let escaped = "&lt;img src=x onerror=alert(1)&gt; &amp; &quot;&#39;";
-        // title ×2, description, input key and value, header, 2 cells, drive, motor, check
-        // row ×4, duty title, header and cell, figure title, paper row ×4, footer.
-        assert_eq!(page.matches(escaped).count(), 23);
+        // title ×2, description, chosen set ×5 (title, totals, header, 2 cells), input ×3,
+        // best sets ×3, duty ×3, drive, motor, check row ×5, figure titles ×3, paper row ×4,
+        // footer.
+        assert_eq!(page.matches(escaped).count(), 32);
+        assert!(page.contains("<th>found</th><th>limit</th>"));
         assert!(page.contains("<svg width=\"10\" height=\"10\"></svg>"));
         assert!(page.contains("id=\"fig-bad-id\""));
         assert!(page.contains("could not be embedded"));
+    }
+
+    #[test]
+    fn margins_are_signed_and_capped() {
+        assert_eq!(margin_text(0.0523), "+5.2 %");
+        assert_eq!(margin_text(-0.031), "−3.1 %");
+        assert_eq!(margin_text(-0.0001), "+0.0 %");
+        assert_eq!(margin_text(56.43), "> +100 %");
+        assert_eq!(margin_text(f64::INFINITY), "> +100 %");
+        assert_eq!(margin_text(1.0), "+100.0 %");
+        assert_eq!(margin_text(f64::NAN), "—");
+    }
+
+    #[test]
+    fn the_chosen_sets_come_first() {
+        let page = html(&Report::default());
+        let first = page.find("<section").map(|i| &page[i..i + 40]);
+        assert_eq!(first, Some("<section id=\"chosen\"><h2>Chosen sets</h2"));
     }
 
     #[test]

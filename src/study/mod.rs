@@ -574,6 +574,9 @@ pub struct Study {
     /// FNV-1a 64 of the study text that was validated, extended by the bytes of each shift
     /// phase's cycle file ([`crate::input_file::fnv1a64`]).
     pub source_hash: u64,
+    /// The study text that was validated, as written (the report lists its keys and values
+    /// in the study's own names).
+    pub source_text: String,
 }
 
 impl Study {

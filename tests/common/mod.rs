@@ -6,7 +6,7 @@ use std::path::Path;
 
 use motorsizer::catalog::{Catalog, Motor};
 use motorsizer::plots::figures::{self, Figure};
-use motorsizer::plots::{EnvelopePoints, TractionTrace};
+use motorsizer::plots::{EnvelopePoints, ObjectiveAxis, TractionTrace};
 use motorsizer::sim::{self, FanLoopParams, FanRunOptions, RandomRoadSettings, RoadProfile};
 use motorsizer::study::Study;
 use motorsizer::traction::{self, Gearbox, Vehicle};
@@ -146,16 +146,23 @@ pub fn all_figures() -> Vec<Figure> {
     out
 }
 
+/// The synthetic sets as the Pareto figure takes them: the axes, the front (by mass, so
+/// rank 1 is the lightest) and every set.
+pub fn pareto_input() -> (Vec<ObjectiveAxis>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let (pts, mut front) = pareto_sets();
+    front.sort_by(|&a, &b| pts[a].0.total_cmp(&pts[b].0));
+    (
+        vec![
+            ObjectiveAxis::new("set mass", "kg"),
+            ObjectiveAxis::new("energy per shift", "kWh"),
+        ],
+        front.iter().map(|&i| vec![pts[i].0, pts[i].1]).collect(),
+        pts.iter().map(|p| vec![p.0, p.1]).collect(),
+    )
+}
+
 pub fn design_figures() -> Vec<Figure> {
-    let (pts, front) = pareto_sets();
-    let min_mass = *front
-        .iter()
-        .min_by(|&&a, &&b| pts[a].0.total_cmp(&pts[b].0))
-        .unwrap();
-    let min_energy = *front
-        .iter()
-        .min_by(|&&a, &&b| pts[a].1.total_cmp(&pts[b].1))
-        .unwrap();
+    let (axes, front, feasible) = pareto_input();
     let m = motor("emrax-268-mv-cc");
     let ops: Vec<(f64, f64)> = (0..20_000)
         .map(|i| {
@@ -173,15 +180,7 @@ pub fn design_figures() -> Vec<Figure> {
         })
         .collect();
     vec![
-        figures::pareto(
-            &pts,
-            &front,
-            &[
-                (min_mass, "min mass".into()),
-                (min_energy, "min energy".into()),
-            ],
-        )
-        .expect("pareto"),
+        motorsizer::plots::pareto_figure(&axes, &front, &feasible).expect("pareto"),
         figures::operating_points(
             "envelope-traction",
             &EnvelopePoints {
@@ -201,7 +200,7 @@ pub fn design_figures() -> Vec<Figure> {
 /// A report with the figures above, a synthetic Pareto front and hand-made tables, including
 /// text that must be escaped.
 pub fn sample_report() -> motorsizer::report::Report {
-    use motorsizer::report::{CheckRow, DriveChecks, PaperRow, Report, Table};
+    use motorsizer::report::{CheckRow, ChosenSet, DriveChecks, InputRow, PaperRow, Report, Table};
     let s = study();
     let mut design = design_figures();
     let pareto = design.remove(0);
@@ -211,24 +210,45 @@ pub fn sample_report() -> motorsizer::report::Report {
         duty: Vec::new(),
         title: s.name.clone(),
         description: s.description.clone(),
+        chosen: vec![ChosenSet {
+            title: "Minimum set mass".into(),
+            totals: "set mass 934.9 kg · energy per shift 7.12 kWh".into(),
+            members: Table {
+                headers: vec!["drive".into(), "motor".into(), "binding check".into()],
+                rows: vec![vec![
+                    "traction".into(),
+                    "EMRAX 268 MV CC".into(),
+                    "thermal +4.2 %".into(),
+                ]],
+            },
+        }],
+        design_figures: Vec::new(),
         inputs: vec![
-            (
-                "vehicle mass".into(),
-                format!("{} kg", s.vehicle.unwrap().mass_kg),
-            ),
-            (
-                "rolling resistance c_rr".into(),
-                format!("{}", s.vehicle.unwrap().c_rr),
-            ),
-            (
-                "gearbox ratio i_gbx".into(),
-                format!("{}", s.traction().unwrap().gearbox.ratio),
-            ),
-            ("catalog".into(), s.catalog_path.display().to_string()),
-            (
-                "note <escaped> & \"quoted\"".into(),
-                "<script>alert(1)</script>".into(),
-            ),
+            InputRow {
+                key: "vehicle.mass_kg".into(),
+                value: format!("{}", s.vehicle.unwrap().mass_kg),
+                unit: "kg".into(),
+            },
+            InputRow {
+                key: "vehicle.c_rr".into(),
+                value: format!("{}", s.vehicle.unwrap().c_rr),
+                unit: String::new(),
+            },
+            InputRow {
+                key: "drive \"traction\" · gearbox.ratio".into(),
+                value: format!("{}", s.traction().unwrap().gearbox.ratio),
+                unit: String::new(),
+            },
+            InputRow {
+                key: "catalog".into(),
+                value: s.catalog_path.display().to_string(),
+                unit: String::new(),
+            },
+            InputRow {
+                key: "note <escaped> & \"quoted\"".into(),
+                value: "<script>alert(1)</script>".into(),
+                unit: String::new(),
+            },
         ],
         best_sets: Table {
             headers: vec![
@@ -266,6 +286,8 @@ pub fn sample_report() -> motorsizer::report::Report {
                 rows: vec![
                     CheckRow {
                         assumed: String::new(),
+                        asks: String::new(),
+                        limit: false,
                         check: "continuous grade at 5 km/h".into(),
                         required: "15.0 %".into(),
                         available: "15.7 %".into(),
@@ -274,6 +296,8 @@ pub fn sample_report() -> motorsizer::report::Report {
                     },
                     CheckRow {
                         assumed: String::new(),
+                        asks: String::new(),
+                        limit: false,
                         check: "peak grade at 5 km/h".into(),
                         required: "30.0 %".into(),
                         available: "34.4 %".into(),
@@ -288,6 +312,8 @@ pub fn sample_report() -> motorsizer::report::Report {
                 rows: vec![
                     CheckRow {
                         assumed: String::new(),
+                        asks: String::new(),
+                        limit: false,
                         check: "RMS torque ≤ continuous torque".into(),
                         required: "27.9 N·m".into(),
                         available: "68 N·m".into(),
@@ -296,6 +322,8 @@ pub fn sample_report() -> motorsizer::report::Report {
                     },
                     CheckRow {
                         assumed: String::new(),
+                        asks: String::new(),
+                        limit: false,
                         check: "winding temperature ≤ limit".into(),
                         required: "≤ 120 °C".into(),
                         available: "126 °C".into(),

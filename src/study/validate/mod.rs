@@ -419,6 +419,7 @@ pub(super) fn study(
         temperatures,
         bus,
         source_hash,
+        source_text: text.to_owned(),
     })
 }
 
