@@ -171,7 +171,7 @@ mod tests {
         assert_eq!(fmt(0.1 + 0.2), "0.3");
         assert_eq!(fmt(123456.7), "123457");
         assert_eq!(fmt(1234567.0), "1234570");
-        assert_eq!(fmt(-3.14159265), "-3.14159");
+        assert_eq!(fmt(-1.234_567_89), "-1.23457");
         assert_eq!(fmt(-0.0), "0");
         assert_eq!(fmt(0.0), "0");
     }
@@ -234,7 +234,7 @@ mod tests {
     #[test]
     fn trace_cells() {
         assert_eq!(fmt_time(0.0010620492020943844), "0.00106");
-        assert_eq!(fmt_time(3599.999_999_9), "3600");
+        assert_eq!(fmt_time(3_599.999_999_9), "3600");
         assert_eq!(fmt_time(1.2e-7), "0");
         assert_eq!(fmt_cell("3300.0000000000005", false), "3300");
         assert_eq!(fmt_cell("2.3425901236790983e-9", false), "2.34259e-9");

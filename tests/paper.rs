@@ -288,13 +288,15 @@ fn energy_and_thermal_figures_of_the_paper_drives_are_consistent() {
         t.energy_dc_kwh > t.energy_shaft_kwh && t.energy_shaft_kwh > 0.0,
         "{t:?}"
     );
-    // The thermal margin is the limit minus the peak (the EMRAX limit is 120 C).
-    assert!((t.thermal_margin_k - (120.0 - t.thermal_peak_winding_c)).abs() < 1e-9);
+    // The thermal margin is the limit minus the peak (the EMRAX limit is 120 C), both rounded
+    // to six significant digits (a peak near 100 C to 1e-3 K).
+    assert!((t.thermal_margin_k - (120.0 - t.thermal_peak_winding_c)).abs() < 1e-3);
     let h = s.hydraulic.as_ref().unwrap().design.as_ref().unwrap();
     // The pump motor delivers eq. (12)'s RMS power at the pump speed: RMS torque = P/omega.
     let w = motorsizer::units::rpm_to_rad_s(hr.pump_speed_rpm);
     let rms = h.rms_torque_nm.unwrap();
-    assert!((rms - 1e3 * hr.p_rms_total_kw / w).abs() < 1e-9);
+    // Values of the summary are rounded to six significant digits: 1e-5 relative.
+    assert!((rms - 1e3 * hr.p_rms_total_kw / w).abs() < 1e-5 * rms);
     // Shaft energy per shift: the mean of the summed power profile over the 8 h shift
     // (the pump motor's shaft power is the consumers' hydraulic power).
     let (study, _) = paper();
@@ -305,11 +307,12 @@ fn energy_and_thermal_figures_of_the_paper_drives_are_consistent() {
     .unwrap();
     let mean_kw = motorsizer::duty::mean(&profile).unwrap() / 1e3;
     assert!(
-        (h.energy_shaft_kwh - mean_kw * 8.0).abs() < 1e-9 * h.energy_shaft_kwh,
+        (h.energy_shaft_kwh - mean_kw * 8.0).abs() < 1e-5 * h.energy_shaft_kwh,
         "{h:?}"
     );
     let b = s.battery.as_ref().unwrap();
     assert!(b.battery_kwh > b.zero_emission_energy_kwh && b.battery_mass_kg > 0.0);
     // battery mass = zero-emission energy / (specific energy x usable depth of discharge)
-    assert!((b.battery_mass_kg - 1e3 * b.zero_emission_energy_kwh / (140.0 * 0.8)).abs() < 1e-6);
+    let expected = 1e3 * b.zero_emission_energy_kwh / (140.0 * 0.8);
+    assert!((b.battery_mass_kg - expected).abs() < 1e-5 * expected);
 }

@@ -1,6 +1,10 @@
 //! The shipped studies as data: each runs, each has one figure checked against a hand
 //! calculation, removing a drive leaves a valid study whose sets lack it, and the figures of
 //! the chosen designs show what `designs.csv` says.
+//!
+//! Outcomes are rounded to six significant digits when they are made (`numfmt`), so a figure
+//! is compared with its hand value within 1e-5 relative (half a unit of the sixth digit is
+//! 5e-6 at most).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -117,7 +121,7 @@ fn the_van_tipper_rms_power_by_hand() {
     let h = motorsizer::hydraulic::size(s.pump().unwrap().reference_scenario()).unwrap();
     let hand_w = 300.0 + 1700.0 * (20.0f64 / 600.0).sqrt();
     assert!(
-        (h.p_rms_total_w - hand_w).abs() < 1e-9 * hand_w,
+        (h.p_rms_total_w - hand_w).abs() < 1e-5 * hand_w,
         "{}",
         h.p_rms_total_w
     );
@@ -164,7 +168,7 @@ fn the_van_gradeability_by_an_independent_root() {
     let hand_pct = 100.0 * lo.tan();
     let check = o.checks.iter().find(|k| k.name() == "grade_cont").unwrap();
     assert!(
-        (check.available - hand_pct).abs() < 1e-9 * hand_pct,
+        (check.available - hand_pct).abs() < 1e-5 * hand_pct,
         "{} vs {hand_pct}",
         check.available
     );
@@ -197,16 +201,16 @@ fn the_compactor_rms_torque_and_energy_by_hand() {
         + 10.0 * 20.0 * 20.0;
     let rms_motor = (int_t2 / 40.0f64).sqrt() / 9.5;
     assert!(
-        (o.metrics.rms_torque_nm - rms_motor).abs() < 1e-9 * rms_motor,
+        (o.metrics.rms_torque_nm - rms_motor).abs() < 1e-5 * rms_motor,
         "{} vs {rms_motor}",
         o.metrics.rms_torque_nm
     );
-    assert!((o.metrics.peak_torque_nm - 400.0 / 9.5).abs() < 1e-9);
+    assert!((o.metrics.peak_torque_nm - 400.0 / 9.5).abs() < 1e-5 * 400.0 / 9.5);
     let w_m = rpm_to_rad_s(300.0) * 10.0;
     let shaft_per_cycle_j = 6150.0 * w_m / 9.5;
     let per_shift_kwh = shaft_per_cycle_j * (8.0 * 3600.0 / 40.0) / 3.6e6;
     assert!(
-        (o.metrics.energy_shaft_kwh - per_shift_kwh).abs() < 1e-9 * per_shift_kwh,
+        (o.metrics.energy_shaft_kwh - per_shift_kwh).abs() < 1e-5 * per_shift_kwh,
         "{} vs {per_shift_kwh}",
         o.metrics.energy_shaft_kwh
     );
@@ -239,7 +243,7 @@ fn the_refuse_truck_sets_contain_a_compactor_design() {
         .map(|o| o.metrics.set_mass_kg - o.metrics.battery_mass_kg)
         .sum();
     assert!(
-        (mass - set.v[0]).abs() < 1e-9 * mass,
+        (mass - set.v[0]).abs() < 1e-5 * mass,
         "{mass} against {}",
         set.v[0]
     );

@@ -421,6 +421,7 @@ pub(super) fn study(
         bus,
         objectives,
         source_hash,
+        source_text: text.to_owned(),
     })
 }
 

@@ -190,7 +190,7 @@ mod tests {
         assert_eq!(numfmt::fmt(r.available), "99.999");
         let pass = Check::at_least(k, 100.000_000_05, 100.000_000_1);
         assert!(rounded_check(pass).passed());
-        let noisy = Check::at_least(k, 1999.999_999_999_999_8, 58.699_999_999_999_996);
+        let noisy = Check::at_least(k, 1_999.999_999_999_999_8, 58.699_999_999_999_996);
         let r = rounded_check(noisy);
         assert_eq!(numfmt::fmt(r.required), "2000");
         assert_eq!(r.available.to_bits(), 58.7f64.to_bits());
