@@ -7,6 +7,11 @@ use motorsizer::catalog::Catalog;
 use motorsizer::study::{Adhesion, Kind, Study};
 use motorsizer::sweep::{Context, DesignSpec, Outcome, Params};
 
+/// Outcomes are rounded to six significant digits when they are made: a value agrees with its
+/// hand calculation within half a unit of its sixth digit, at most 5e-6 relative (a difference
+/// of two such values within the sum of their roundings).
+const ROUNDING: f64 = 5e-6;
+
 fn load(path: &str) -> (Study, Catalog) {
     let s = Study::load(Path::new(path)).unwrap();
     let c = Catalog::load(&s.catalog_path).unwrap();
@@ -62,10 +67,10 @@ fn adhesion_caps_gradeability_at_mu_times_axle_share() {
     }
     let adhesion = check(&o, "adhesion");
     assert!(
-        (adhesion.available - 100.0 * lo.tan()).abs() < 1e-9,
+        (adhesion.available - 100.0 * lo.tan()).abs() < ROUNDING * 100.0 * lo.tan(),
         "{adhesion:?}"
     );
-    assert!((adhesion.required - 30.0).abs() < 1e-12);
+    assert!((adhesion.required - 30.0).abs() < ROUNDING * 30.0);
     // 0.42 - 0.015 = 0.405 of the weight: about 42 % grade, above the 30 % asked.
     assert!(adhesion.passed() && adhesion.available < 45.0);
     // The axle limits the climb before the motor does.
@@ -96,20 +101,23 @@ fn the_pump_efficiency_scales_the_shaft_power() {
     };
     let ideal = eval(&s);
     let hand_kw = 0.30 + 1.70 * (20.0f64 / 600.0).sqrt();
-    assert!((check(&ideal, "hyd_rms_power").required - hand_kw).abs() < 1e-12);
+    assert!((check(&ideal, "hyd_rms_power").required - hand_kw).abs() < ROUNDING * hand_kw);
     let eta = 0.92 * 0.88;
     if let motorsizer::study::DriveKind::Pump(p) = &mut s.drives[d].kind {
         p.efficiency = eta;
     }
     let real = eval(&s);
     let rms = check(&real, "hyd_rms_power");
-    assert!((rms.required - hand_kw / eta).abs() < 1e-12, "{rms:?}");
-    assert!((check(&real, "hyd_peak_power").required - 2.0 / eta).abs() < 1e-12);
+    assert!(
+        (rms.required - hand_kw / eta).abs() < ROUNDING * hand_kw / eta,
+        "{rms:?}"
+    );
+    assert!((check(&real, "hyd_peak_power").required - 2.0 / eta).abs() < ROUNDING * 2.0 / eta);
     let e = (
         real.metrics.energy_shaft_kwh,
         ideal.metrics.energy_shaft_kwh,
     );
-    assert!((e.0 - e.1 / eta).abs() < 1e-9 * e.0, "{e:?}");
+    assert!((e.0 - e.1 / eta).abs() < 2.0 * ROUNDING * e.0, "{e:?}");
 }
 
 /// A 10 K hotter coolant raises a liquid-cooled motor's peak winding temperature by 10 K and a
@@ -294,11 +302,14 @@ fn a_dcdc_feeds_a_low_voltage_drive_at_its_efficiency_and_mass() {
     };
     let (a, b) = (eval(&plain), eval(&with));
     assert!(!check(&a, "bus_voltage").passed() && check(&b, "bus_voltage").passed());
-    assert!((b.metrics.energy_dc_kwh - a.metrics.energy_dc_kwh / 0.95).abs() < 1e-9);
+    assert!(
+        (b.metrics.energy_dc_kwh - a.metrics.energy_dc_kwh / 0.95).abs()
+            < 2.0 * ROUNDING * b.metrics.energy_dc_kwh
+    );
     let extra = b.metrics.set_mass_kg - a.metrics.set_mass_kg;
     let battery_extra = b.metrics.battery_mass_kg - a.metrics.battery_mass_kg;
     assert!(
-        (extra - 3.0 - battery_extra).abs() < 1e-9,
+        (extra - 3.0 - battery_extra).abs() < 2.0 * ROUNDING * b.metrics.set_mass_kg,
         "{extra} {battery_extra}"
     );
 }
@@ -323,7 +334,7 @@ fn a_motor_held_at_peak_longer_than_its_peak_duration_fails_overload() {
     assert!(!ov.passed() && !o.feasible(), "{ov:?}");
     let m = c.get("emrax-268-mv-cc").unwrap();
     let limit = motorsizer::thermal::overload::Overload::from_motor(m).limit;
-    assert!((ov.available - 100.0 * limit).abs() < 1e-9);
+    assert!((ov.available - 100.0 * limit).abs() < ROUNDING * 100.0 * limit);
 }
 
 /// Start-up: the reference rises at the study's acceleration (exactly min(v, a·t) with one
@@ -405,7 +416,8 @@ fn regen_beyond_the_charge_limit_is_brake_energy_in_the_balance() {
     let diff = b.metrics.energy_battery_kwh - a.metrics.energy_battery_kwh;
     let expected = b.metrics.regen_to_brakes_kwh * eta;
     assert!(
-        (diff - expected).abs() < 1e-9 * expected.max(1.0),
+        (diff - expected).abs()
+            < 2.0 * ROUNDING * b.metrics.energy_battery_kwh + ROUNDING * expected,
         "{diff} vs {expected}"
     );
     // The DC energy at the bus is the drive's: the battery's limits do not change it.
@@ -459,12 +471,15 @@ fn an_inverter_below_the_motor_peak_cuts_the_torque_by_the_torque_constant() {
         &env,
     )
     .unwrap();
-    assert!((check(&b, "grade_peak").available - grade).abs() < 1e-9);
+    assert!((check(&b, "grade_peak").available - grade).abs() < ROUNDING * grade);
     assert!(check(&b, "grade_peak").available < check(&a, "grade_peak").available);
     assert!(b.metrics.energy_dc_kwh > a.metrics.energy_dc_kwh);
     let extra = b.metrics.set_mass_kg - a.metrics.set_mass_kg;
     let battery = b.metrics.battery_mass_kg - a.metrics.battery_mass_kg;
-    assert!((extra - 8.5 - battery).abs() < 1e-9, "{extra} {battery}");
+    assert!(
+        (extra - 8.5 - battery).abs() < 2.0 * ROUNDING * b.metrics.set_mass_kg,
+        "{extra} {battery}"
+    );
     // An inverter rated to 420 V on the 700 V bus fails `bus_voltage`; an unknown id is a
     // study error naming the key and the catalog's ids.
     let low = with_inverter("inverter = \"sevcon-gen5-size9\"").unwrap();
@@ -528,7 +543,8 @@ fn usable_inverters_are_a_design_dimension() {
     let extra = ob.metrics.set_mass_kg - oa.metrics.set_mass_kg;
     let battery = ob.metrics.battery_mass_kg - oa.metrics.battery_mass_kg;
     assert!(
-        (extra - (ib.mass_kg - ia.mass_kg) - battery).abs() < 1e-9,
+        (extra - (ib.mass_kg - ia.mass_kg) - battery).abs()
+            < 2.0 * ROUNDING * ob.metrics.set_mass_kg,
         "{extra} {battery}"
     );
     let row = motorsizer::output::designs_csv::row(&ob, &s.drives);

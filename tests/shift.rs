@@ -343,7 +343,7 @@ power_kw = 0.30
     assert_eq!(s.shift.active_s(d), 0.0);
     let expected_kwh = 3.0 * padd_j / 3.6e6;
     assert!(
-        (o.metrics.energy_shaft_kwh - expected_kwh).abs() < 1e-9 * expected_kwh,
+        (o.metrics.energy_shaft_kwh - expected_kwh).abs() < 5e-6 * expected_kwh, // six digits
         "{} against {expected_kwh}",
         o.metrics.energy_shaft_kwh
     );
