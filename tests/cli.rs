@@ -492,3 +492,57 @@ fn simulate_runs_a_traction_design_on_any_cycle_file() {
         text(&fan)
     );
 }
+
+/// Piped (not a terminal), a run prints progress lines to standard error: designs done, the
+/// share of the expected work and the time left; a bad interval is bad input.
+#[test]
+fn a_piped_run_prints_progress_lines_weighted_by_expected_work() {
+    let out = scratch("progress");
+    let o = motorsizer(&[
+        "run",
+        "tests/data/studies/small.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+        "--jobs",
+        "1",
+        "--progress-every-s",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    assert!(lines.len() > 10, "{err}");
+    for l in &lines {
+        assert!(
+            l.contains(" designs (") && l.contains("% of the expected work") && l.contains(" left"),
+            "{l}"
+        );
+    }
+    // The expected work share grows with every line (one design per line, one thread).
+    let share = |l: &str| -> f64 {
+        let a = l.find(" designs (").unwrap() + " designs (".len();
+        l[a..a + l[a..].find(" %").unwrap()].parse().unwrap()
+    };
+    assert!(
+        lines.windows(2).all(|w| share(w[0]) <= share(w[1])),
+        "{lines:?}"
+    );
+    for bad in ["-1", "nan", "inf"] {
+        let arg = format!("--progress-every-s={bad}");
+        let o = motorsizer(&[
+            "run",
+            "tests/data/studies/small.toml",
+            "--out",
+            out.to_str().unwrap(),
+            "--force",
+            &arg,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", text(&o));
+        assert!(text(&o).contains("--progress-every-s"), "{}", text(&o));
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

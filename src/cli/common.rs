@@ -79,27 +79,32 @@ pub fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
 pub const PROGRESS_LINE_INTERVAL_S: f64 = 10.0;
 
 /// The sweep's progress on standard error: a bar on a terminal; otherwise one line at most
-/// every [`PROGRESS_LINE_INTERVAL_S`] (designs done, rate, estimated time left).
+/// every [`PROGRESS_LINE_INTERVAL_S`] (designs done, rate, estimated time left). Both
+/// estimate the time left from each design's expected cost ([`motorsizer::sweep::cost`]), not
+/// from the count of designs: the costly traction designs come first.
 pub struct Progress {
     bar: Option<ProgressBar>,
     started: std::time::Instant,
-    /// When the last line was printed, and the designs done when the first update came (a
-    /// resumed run starts past zero).
-    lines: std::sync::Mutex<(std::time::Instant, Option<usize>)>,
+    /// When the last line was printed.
+    last_line: std::sync::Mutex<std::time::Instant>,
     interval: std::time::Duration,
 }
 
 impl Progress {
-    /// A reporter for this process's standard error.
-    pub fn new() -> Result<Progress, Failure> {
+    /// A reporter for this process's standard error, with a line at most every
+    /// `line_interval_s` when it is not a terminal (finite and ≥ 0, else bad input).
+    pub fn new(line_interval_s: f64) -> Result<Progress, Failure> {
         use std::io::IsTerminal as _;
+        if !(line_interval_s.is_finite() && line_interval_s >= 0.0) {
+            return Err(Failure::bad_input(format!(
+                "--progress-every-s: {line_interval_s} is not valid: expected a finite number of \
+                 seconds ≥ 0"
+            )));
+        }
         let bar = if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(0);
             bar.set_style(
-                ProgressStyle::with_template(
-                    "{spinner} {bar:40} {pos}/{len} designs  {per_sec}  eta {eta}  {msg}",
-                )
-                .map_err(Failure::other)?,
+                ProgressStyle::with_template("{spinner} {bar:40} {msg}").map_err(Failure::other)?,
             );
             Some(bar)
         } else {
@@ -109,35 +114,41 @@ impl Progress {
         Ok(Progress {
             bar,
             started: now,
-            lines: std::sync::Mutex::new((now, None)),
-            interval: std::time::Duration::from_secs_f64(PROGRESS_LINE_INTERVAL_S),
+            last_line: std::sync::Mutex::new(now),
+            interval: std::time::Duration::from_secs_f64(line_interval_s),
         })
     }
 
     /// Reports `p` (called from the worker threads).
     pub fn update(&self, p: motorsizer::sweep::Progress) {
-        if let Some(bar) = &self.bar {
-            bar.set_length(p.total as u64);
-            bar.set_position(p.done as u64);
-            return;
-        }
-        let Ok(mut state) = self.lines.lock() else {
+        let Ok(mut last_line) = self.last_line.lock() else {
             return;
         };
-        let first = *state.1.get_or_insert(p.done);
         let now = std::time::Instant::now();
-        if now.duration_since(state.0) < self.interval || p.done >= p.total {
+        let elapsed = now.duration_since(self.started).as_secs_f64();
+        let left = p.seconds_left(elapsed);
+        if let Some(bar) = &self.bar {
+            bar.set_length(p.work_total);
+            bar.set_position(p.work_done);
+            bar.set_message(format!(
+                "{}/{} designs  {}",
+                p.done,
+                p.total,
+                left.map_or(String::new(), |s| format!("about {s:.0} s left"))
+            ));
             return;
         }
-        state.0 = now;
-        let elapsed = now.duration_since(self.started).as_secs_f64();
-        let rate = p.done.saturating_sub(first) as f64 / elapsed.max(1e-9);
-        let left = p.total.saturating_sub(p.done) as f64 / rate.max(1e-9);
+        if now.duration_since(*last_line) < self.interval || p.done >= p.total {
+            return;
+        }
+        *last_line = now;
         eprintln!(
-            "progress: {}/{} designs ({:.1} %), {rate:.0} designs/s, about {left:.0} s left",
+            "progress: {}/{} designs ({:.1} % of the expected work), {:.0} designs/s, about {} left",
             p.done,
             p.total,
-            100.0 * p.done as f64 / p.total.max(1) as f64
+            100.0 * p.work_done as f64 / p.work_total.max(1) as f64,
+            p.done.saturating_sub(p.at_start.0) as f64 / elapsed.max(1e-9),
+            left.map_or("? s".into(), |s| format!("{s:.0} s"))
         );
     }
 

@@ -108,6 +108,7 @@ pub fn dispatch(cli: Cli) -> Result<(), Failure> {
             force: false,
             shard: None,
             shard_count: None,
+            progress_every_s: common::PROGRESS_LINE_INTERVAL_S,
         }),
         Some(Command::Run(args)) => run_cmd::run(args),
         Some(Command::Shard(args)) => shard_cmd::run(args),

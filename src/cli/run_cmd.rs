@@ -40,6 +40,10 @@ pub struct RunArgs {
     /// The shard count for `--shard auto` where the scheduler does not set one.
     #[arg(long, requires = "shard")]
     pub shard_count: Option<usize>,
+    /// Seconds between two progress lines when standard error is not a terminal (a log, a
+    /// pipe); 0 prints one per design.
+    #[arg(long, default_value_t = common::PROGRESS_LINE_INTERVAL_S)]
+    pub progress_every_s: f64,
 }
 
 fn opt(v: Option<f64>, prec: usize) -> String {
@@ -71,7 +75,7 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         _ => Mode::Fresh,
     };
     let started = Instant::now();
-    let bar = common::Progress::new()?;
+    let bar = common::Progress::new(args.progress_every_s)?;
     let result = pool.install(|| {
         job::run(&study, &catalog, &args.study, &dir, mode, &|p| {
             bar.update(p)

@@ -35,7 +35,7 @@ pub fn run(args: ShardArgs) -> Result<(), Failure> {
         .map_err(Failure::bad_input)?;
     let pool = common::pool(args.jobs)?;
     let (study, catalog) = common::load(&args.study)?;
-    let bar = common::Progress::new()?;
+    let bar = common::Progress::new(common::PROGRESS_LINE_INTERVAL_S)?;
     let m = pool.install(|| {
         batch::run_shard(&args.study, &study, &catalog, id, &args.out, &|p| {
             bar.update(p)

@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 
+pub mod cost;
 pub mod evaluate;
 pub mod mission;
 pub mod runner;
@@ -276,6 +277,7 @@ pub fn run_sweep<E>(
         ids.end.min(ctx.space.len()),
         BLOCK_SIZE,
         &|i| ctx.evaluate(i),
+        &|i| ctx.expected_cost_us(i),
         &mut |_, o: Outcome| {
             result.add(ctx, &o);
             sink(&o)

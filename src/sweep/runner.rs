@@ -3,27 +3,46 @@
 //! block whatever the number of designs, and the sink's output is the same for any thread
 //! count. Thread count is the caller's (a rayon pool installed around the call).
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-/// How far a sweep is.
+/// How far a sweep is: in designs, and in their expected cost ([`super::cost`]), which the
+/// estimate of the time left is weighted by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Progress {
     /// Designs finished so far (this run, including any skipped at the start).
     pub done: usize,
     /// Designs in the sweep.
     pub total: usize,
+    /// Expected cost of the designs finished so far (including any skipped at the start).
+    pub work_done: u64,
+    /// Expected cost of every design of the sweep.
+    pub work_total: u64,
+    /// Designs and expected cost already done when this run started (a resumed run, a shard).
+    pub at_start: (usize, u64),
+}
+
+impl Progress {
+    /// The time left, s, for `elapsed_s` spent on this run's work: the remaining expected
+    /// cost at the rate seen so far. `None` before any work.
+    pub fn seconds_left(&self, elapsed_s: f64) -> Option<f64> {
+        let done = self.work_done.checked_sub(self.at_start.1)?;
+        (done > 0).then(|| {
+            elapsed_s * self.work_total.saturating_sub(self.work_done) as f64 / done as f64
+        })
+    }
 }
 
 /// Evaluates `eval(i)` for `i` in `start..total`, `block_size` at a time in parallel, and
 /// calls `sink(i, result)` in increasing `i`. `on_progress` is called (from worker threads)
-/// after each evaluation. Stops at the first sink error.
+/// after each evaluation, with the work weighted by `cost(i)`. Stops at the first sink error.
 pub fn run_blocks<T, E>(
     start: usize,
     total: usize,
     block_size: usize,
     eval: &(dyn Fn(usize) -> T + Sync),
+    cost: &(dyn Fn(usize) -> u64 + Sync),
     sink: &mut dyn FnMut(usize, T) -> Result<(), E>,
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(), E>
@@ -32,6 +51,9 @@ where
 {
     let block_size = block_size.max(1);
     let done = AtomicUsize::new(start);
+    let work_total: u64 = (0..total).map(cost).sum();
+    let at_start = (start, (0..start.min(total)).map(cost).sum());
+    let work = AtomicU64::new(at_start.1);
     let mut lo = start;
     while lo < total {
         let hi = (lo + block_size).min(total);
@@ -40,7 +62,14 @@ where
             .map(|i| {
                 let r = eval(i);
                 let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                on_progress(Progress { done: d, total });
+                let w = work.fetch_add(cost(i), Ordering::Relaxed) + cost(i);
+                on_progress(Progress {
+                    done: d,
+                    total,
+                    work_done: w,
+                    work_total,
+                    at_start,
+                });
                 r
             })
             .collect();
@@ -68,6 +97,7 @@ mod tests {
                 1000,
                 block,
                 &|i| (i as u64).wrapping_mul(2654435761) % 1009,
+                &|_| 1,
                 &mut |i, r| {
                     out.push((i, r));
                     Ok(())
@@ -97,6 +127,7 @@ mod tests {
             100,
             10,
             &|i| i,
+            &|_| 1,
             &mut |i, _| {
                 seen += 1;
                 if i == 25 { Err("stop") } else { Ok(()) }
@@ -108,13 +139,37 @@ mod tests {
     }
 
     #[test]
-    fn progress_counts_every_design() {
+    fn progress_counts_every_design_and_its_cost() {
         let max = AtomicUsize::new(0);
-        run_blocks::<usize, ()>(5, 50, 8, &|i| i, &mut |_, _| Ok(()), &|p| {
+        let max_work = AtomicU64::new(0);
+        // Design i costs i + 1: the 5 skipped ones 15, all 50 of them 1275.
+        let cost = |i: usize| i as u64 + 1;
+        run_blocks::<usize, ()>(5, 50, 8, &|i| i, &cost, &mut |_, _| Ok(()), &|p| {
             max.fetch_max(p.done, Ordering::Relaxed);
-            assert_eq!(p.total, 50);
+            max_work.fetch_max(p.work_done, Ordering::Relaxed);
+            assert_eq!((p.total, p.work_total, p.at_start), (50, 1275, (5, 15)));
+            assert!(p.work_done > 15 && p.work_done <= 1275, "{p:?}");
         })
         .unwrap();
         assert_eq!(max.load(Ordering::Relaxed), 50);
+        assert_eq!(max_work.load(Ordering::Relaxed), 1275);
+    }
+
+    #[test]
+    fn the_time_left_is_the_remaining_cost_at_the_rate_seen() {
+        let p = Progress {
+            done: 10,
+            total: 100,
+            work_done: 400,
+            work_total: 1000,
+            at_start: (2, 100),
+        };
+        // 300 units since the start (100 were done before) took 30 s: 600 left take 60 s.
+        assert_eq!(p.seconds_left(30.0), Some(60.0));
+        let none_yet = Progress {
+            at_start: (10, 400),
+            ..p
+        };
+        assert_eq!(none_yet.seconds_left(30.0), None);
     }
 }

@@ -363,6 +363,15 @@ pub(crate) struct EnergyScale<'s> {
 }
 
 impl<'a> Context<'a> {
+    /// The expected cost of evaluating design `id`, µs ([`crate::sweep::cost`]; for progress
+    /// only); 0 for an id outside the space.
+    pub fn expected_cost_us(&self, id: usize) -> u64 {
+        self.space.get(id).map_or(0, |spec| {
+            crate::sweep::cost::ExpectedCost::default()
+                .of(&self.study.drives[spec.drive], &self.study.shift)
+        })
+    }
+
     /// Builds the design space, the road profiles, the pump profiles and every candidate
     /// motor's thermal model, after checking the study's motor names against the catalog (so
     /// a bad study fails before any design is evaluated or any file written).
