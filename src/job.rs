@@ -12,6 +12,7 @@
 //! No printing: the caller gets what happened (rows resumed, files written) as data.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::catalog::Catalog;
 use crate::output::designs_csv::{self, DesignsWriter, ReadError};
@@ -42,6 +43,10 @@ pub enum JobError {
     /// Another writer holds the folder, or the folder cannot be created (bad input).
     #[error(transparent)]
     Locked(#[from] LockError),
+    /// The caller's cancel flag was set ([`run_cancellable`]): the sweep stopped after a
+    /// block, leaving `designs.csv.partial` as an interrupted run does (`--resume` goes on).
+    #[error("the run was cancelled")]
+    Cancelled,
 }
 
 impl JobError {
@@ -53,7 +58,7 @@ impl JobError {
                 e,
                 SizingError::Physics { .. } | SizingError::Simulation { .. }
             ),
-            JobError::Output(_) => false,
+            JobError::Output(_) | JobError::Cancelled => false,
         }
     }
 }
@@ -301,6 +306,7 @@ fn remove_temporaries(dir: &Path) {
 #[derive(Debug)]
 enum SweepFailure {
     Output(OutputError),
+    Cancelled,
 }
 
 /// Evaluates designs `ids` of `ctx` on the current rayon pool, streaming every row to
@@ -309,18 +315,46 @@ pub fn sweep_into(
     ctx: &Context<'_>,
     ids: std::ops::Range<usize>,
     sweep: SweepResult,
+    writer: DesignsWriter,
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<SweepResult, JobError> {
+    sweep_into_cancellable(
+        ctx,
+        ids,
+        sweep,
+        writer,
+        on_progress,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`sweep_into`] that stops with [`JobError::Cancelled`] before the next row is written once
+/// `cancel` is set (checked after every block of the runner).
+pub fn sweep_into_cancellable(
+    ctx: &Context<'_>,
+    ids: std::ops::Range<usize>,
+    sweep: SweepResult,
     mut writer: DesignsWriter,
     on_progress: &(dyn Fn(Progress) + Sync),
+    cancel: &AtomicBool,
 ) -> Result<SweepResult, JobError> {
     let drives = &ctx.study.drives;
     let result = sweep::run_sweep(
         ctx,
         ids,
         sweep,
-        &mut |o| writer.write(o, drives).map_err(SweepFailure::Output),
+        &mut |o| {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(SweepFailure::Cancelled);
+            }
+            writer.write(o, drives).map_err(SweepFailure::Output)
+        },
         on_progress,
     )
-    .map_err(|SweepFailure::Output(e)| JobError::Output(e))?;
+    .map_err(|e| match e {
+        SweepFailure::Output(e) => JobError::Output(e),
+        SweepFailure::Cancelled => JobError::Cancelled,
+    })?;
     writer.finish()?;
     Ok(result)
 }
@@ -404,19 +438,46 @@ pub fn run(
     mode: Mode,
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(usize, Finished), JobError> {
+    run_cancellable(
+        study,
+        catalog,
+        study_path,
+        dir,
+        mode,
+        on_progress,
+        &AtomicBool::new(false),
+    )
+}
+
+/// [`run`] that stops with [`JobError::Cancelled`] once `cancel` is set: during the sweep
+/// after the block in progress (the folder then holds an interrupted run), or before the
+/// result files are written.
+pub fn run_cancellable(
+    study: &Study,
+    catalog: &Catalog,
+    study_path: &Path,
+    dir: &Path,
+    mode: Mode,
+    on_progress: &(dyn Fn(Progress) + Sync),
+    cancel: &AtomicBool,
+) -> Result<(usize, Finished), JobError> {
     let ctx = Context::new(study, catalog)?;
     // One writer per folder, from the first check of the folder to the last file written.
     let _lock = FolderLock::acquire(dir)?;
     let start = prepare(&ctx, study_path, dir, mode)?;
     let resumed = start.next_id;
     let t = std::time::Instant::now();
-    let sweep = sweep_into(
+    let sweep = sweep_into_cancellable(
         &ctx,
         start.next_id..ctx.space.len(),
         start.sweep,
         start.writer,
         on_progress,
+        cancel,
     )?;
+    if cancel.load(Ordering::Relaxed) {
+        return Err(JobError::Cancelled);
+    }
     let sweep_s = t.elapsed().as_secs_f64();
     let mut finished = finish_into(&ctx, dir, sweep)?;
     finished.phases.sweep = sweep_s;

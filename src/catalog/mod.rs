@@ -68,8 +68,15 @@ impl Catalog {
             path: name.clone(),
             source,
         })?;
-        let mut c = Catalog::from_reader(&name, bytes.as_slice())?;
-        c.source_hash = Some(crate::input_file::fnv1a64(&bytes));
+        Catalog::from_bytes(&name, &bytes)
+    }
+
+    /// Reads and validates a catalog from the bytes of a CSV file, as [`Catalog::load`] does
+    /// (its [`Catalog::source_hash`] is theirs); `name` is used in messages in place of a
+    /// path, and efficiency-map files are relative to its folder.
+    pub fn from_bytes(name: &str, bytes: &[u8]) -> Result<Catalog, CatalogError> {
+        let mut c = Catalog::from_reader(name, bytes)?;
+        c.source_hash = Some(crate::input_file::fnv1a64(bytes));
         Ok(c)
     }
 
