@@ -2,7 +2,7 @@
 //! array, a Kubernetes Indexed Job, an AWS Batch array job), merged into one result that is
 //! byte-identical to a single `motorsizer run`.
 //!
-//! - [`plan`]: the cost model and the contiguous, cost-balanced id ranges;
+//! - [`plan`](mod@plan): the cost model and the contiguous, cost-balanced id ranges;
 //! - [`shard_id`]: `--shard I/N` or `auto` from the scheduler's environment;
 //! - [`manifest`]: each shard's `manifest.json`;
 //! - [`hash`]: FNV-1a 64 of file bytes (an identity check, not security);

@@ -583,7 +583,7 @@ const GL3: [(f64, f64); 3] = [
 /// ω², |ω|³, |T|) is a polynomial of degree ≤ 3 on each piece, so shaft energy and losses are
 /// exact to rounding. The field-weakening copper loss k·T_ch²·(1 − ω_c/|ω|)² is smooth but
 /// not polynomial: the pieces are also cut where |ω| crosses ω_c, and above it split into
-/// sub-pieces of at most ω_c/8 of speed change ([`fw_subpieces`]), on which 3-point
+/// sub-pieces of at most ω_c/8 of speed change (`fw_subpieces`), on which 3-point
 /// Gauss–Legendre is accurate to 1e-7 of that term (tested against its closed form). The
 /// split of P_elec into drawn/returned is made per quadrature node (exact totals; the split
 /// itself is approximate in pieces where P_elec changes sign).

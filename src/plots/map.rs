@@ -10,7 +10,7 @@ use crate::units::rad_s_to_rpm;
 /// Most speeds drawn (evenly chosen among the map's), so that the figure stays readable.
 const MAX_SPEEDS: usize = 8;
 
-/// Efficiency over torque at up to [`MAX_SPEEDS`] of the map's speeds: the map's points and
+/// Efficiency over torque at up to `MAX_SPEEDS` of the map's speeds: the map's points and
 /// the fitted model's curve at each speed, at winding temperature `winding_temp_c`.
 pub fn map_fit_svg(
     title: &str,

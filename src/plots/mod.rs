@@ -14,7 +14,7 @@
 //! trace draws as at most 4000 points and its peaks stay.
 //!
 //! *Errors.* Empty or non-finite data and impossible ranges give a [`PlotError`]; nothing
-//! panics and nothing is printed. [`write_svg`] writes a file atomically.
+//! panics and nothing is printed. The output layer (`output::pictures`) writes the files.
 
 mod chart;
 mod decimate;

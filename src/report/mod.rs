@@ -2,7 +2,7 @@
 //! that opens from the file system.
 //!
 //! Plain data in ([`Report`]: strings already formatted with their units, and
-//! [`crate::plots::Figure`]s), a `String` out; [`write_html`] writes it atomically. Every
+//! [`crate::plots::Figure`]s), a `String` out; the output layer (`output::pictures`) writes it. Every
 //! string interpolated into the page is HTML-escaped ([`escape`]); figure SVGs are embedded
 //! as markup after a check that they are a single `<svg>` element without scripts
 //! ([`embeddable_svg`]).

@@ -2,20 +2,20 @@
 //! every check with its margin, the thermal check at the periodic steady state, and the
 //! energy per shift. One file per drive kind:
 //!
-//! - [`traction`]: the static checks of section 2 (continuous and peak gradeability by
+//! - `traction`: the static checks of section 2 (continuous and peak gradeability by
 //!   eq. 3, top speed), then one closed-loop mission per road profile (seed): RMS torque,
 //!   speed tracking, thermal. A design passes a seed when every simulated check passes; it is
 //!   feasible when the static checks pass and it passes at least the drive's
 //!   `required_seed_fraction` of the seeds. Reported checks are the worst over the seeds;
 //!   energy is the mean over the seeds. A user profile is deterministic: one run.
-//! - [`fan`]: start-up from standstill plus the drive's damper periods in closed loop (the
+//! - `fan`: start-up from standstill plus the drive's damper periods in closed loop (the
 //!   cycle of eq. 6, run-up included); RMS torque, speed tracking, the allowed speed of
 //!   eq. (10)/(11), run-up torque, maximum and required speed, thermal.
-//! - [`pump`]: every scenario at the pump speed: eq. (12) RMS power and the peak of the
+//! - `pump`: every scenario at the pump speed: eq. (12) RMS power and the peak of the
 //!   summed profile against the envelope powers, the pump speed, and the thermal check of each
 //!   scenario's exact piecewise-constant cycle; energy of the governing (most energy)
 //!   scenario.
-//! - [`duty`]: the shaft-load table through the gearbox (exact, no controller): peak torque
+//! - `duty`: the shaft-load table through the gearbox (exact, no controller): peak torque
 //!   against the peak envelope, RMS torque, maximum speed, thermal, energy.
 //!
 //! *Energy.* Losses from the motor's calibrated loss model along the judged cycle
