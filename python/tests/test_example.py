@@ -35,3 +35,21 @@ def test_mass_sweep_example(tmp_path):
     assert not_white > 0.02, not_white  # axes, labels and five fronts
     colours = {tuple(np.round(px, 1)) for px in rgb.reshape(-1, 3)[::7]}
     assert len(colours) > 5  # more than black on white
+
+
+def test_the_readmes_example(tmp_path, monkeypatch):
+    """The README's Python example, on the small test study and into a temporary folder."""
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    text = (REPO / "README.md").read_text()
+    section = text[text.index("## Python") :]
+    code = re.search(r"```python\n(.*?)```", section, re.S).group(1)
+    assert len(code.strip().splitlines()) <= 12
+    code = code.replace('"studies/sweeper.toml"', '"tests/data/studies/small.toml"')
+    code = code.replace("[4000, 4500, 5000]", "[4000, 4500]")
+    code = code.replace('"results/sweeper-5000"', repr(str(tmp_path / "out")))
+    exec(compile(code, "README.md", "exec"), {})
+    assert (tmp_path / "out" / "designs.csv").is_file()
