@@ -135,7 +135,7 @@ pub fn prepare(
     }
     let mut sweep = SweepResult::new(&ctx.space);
     for o in &done {
-        sweep.add(&ctx.space, o);
+        sweep.add(ctx, o);
     }
     Ok(Start {
         sweep,
@@ -397,7 +397,7 @@ pub fn finish_into(
     let finish_s = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
     let (summary, files) = output::write_run(dir, ctx, &result)?;
-    let pictures = output::pictures::write(dir, ctx.study, ctx.catalog, &result, &summary)?;
+    let pictures = output::pictures::write(dir, ctx, &result, &summary)?;
     write_file_list(dir, files.iter().chain(&pictures))?;
     Ok(Finished {
         result,

@@ -10,12 +10,15 @@ pub mod checks_csv;
 pub mod designs_csv;
 pub mod hash;
 pub mod identity;
+pub mod inputs_table;
 pub mod lock;
 pub mod pictures;
 pub mod simulation;
 pub mod summary;
 
 use std::io::Write;
+
+use crate::study::Objective;
 use std::path::{Path, PathBuf};
 
 /// Errors of the output layer.
@@ -73,9 +76,10 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 }
 
 /// Serialises `value` as pretty JSON (fields in declaration order, so the bytes are stable)
-/// and writes it atomically.
+/// and writes it atomically. Every float is written by [`crate::numfmt::fmt`] (six
+/// significant digits, shortest form); a non-finite one is `null`.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), OutputError> {
-    let mut text = serde_json::to_string_pretty(value).map_err(|e| OutputError::Serialize {
+    let mut text = json_text(value).map_err(|e| OutputError::Serialize {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
@@ -83,13 +87,69 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), Out
     atomic_write(path, text.as_bytes())
 }
 
-/// The columns of `pareto.csv` and `best.csv` after the leading one: the set's totals, then
-/// one group per drive named after it (`<drive>_design_id`, `<drive>_motor_id`, and the
-/// parameters of its kind).
+/// `value` as pretty JSON with its floats through [`crate::numfmt::fmt`].
+pub fn json_text<T: serde::Serialize>(value: &T) -> Result<String, serde_json::Error> {
+    let mut bytes = Vec::new();
+    let mut ser = serde_json::Serializer::with_formatter(&mut bytes, RoundedFormatter::default());
+    value.serialize(&mut ser)?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// serde_json's pretty formatter, with floats written by [`crate::numfmt::fmt`].
+#[derive(Default)]
+struct RoundedFormatter(serde_json::ser::PrettyFormatter<'static>);
+
+/// Delegates a [`serde_json::ser::Formatter`] method to the pretty formatter.
+macro_rules! delegate {
+    ($($name:ident($($arg:ident: $ty:ty),*);)*) => {$(
+        fn $name<W: ?Sized + std::io::Write>(&mut self, w: &mut W $(, $arg: $ty)*) -> std::io::Result<()> {
+            self.0.$name(w $(, $arg)*)
+        }
+    )*};
+}
+
+impl serde_json::ser::Formatter for RoundedFormatter {
+    fn write_f64<W: ?Sized + std::io::Write>(&mut self, w: &mut W, x: f64) -> std::io::Result<()> {
+        match crate::numfmt::fmt(x) {
+            t if t.is_empty() => w.write_all(b"null"),
+            t => w.write_all(t.as_bytes()),
+        }
+    }
+
+    fn write_f32<W: ?Sized + std::io::Write>(&mut self, w: &mut W, x: f32) -> std::io::Result<()> {
+        self.write_f64(w, f64::from(x))
+    }
+
+    delegate! {
+        begin_array();
+        end_array();
+        begin_array_value(first: bool);
+        end_array_value();
+        begin_object();
+        end_object();
+        begin_object_key(first: bool);
+        begin_object_value();
+        end_object_value();
+    }
+}
+
+/// The set's total columns of `pareto.csv` and `best.csv`: the study's objectives in its
+/// order, then every other total (the other objectives, then the battery mass).
+fn total_columns(study: &crate::study::Study) -> Vec<Option<Objective>> {
+    let chosen = study.objectives.list();
+    let rest = Objective::ALL.into_iter().filter(|o| !chosen.contains(o));
+    (chosen.iter().copied().chain(rest).map(Some))
+        .chain([None])
+        .collect()
+}
+
+/// The columns of `pareto.csv` and `best.csv` after the leading one: the set's totals
+/// ([`total_columns`]), then one group per drive named after it (`<drive>_design_id`,
+/// `<drive>_motor_id`, and the parameters of its kind).
 fn set_header(study: &crate::study::Study) -> Vec<String> {
-    let mut h: Vec<String> = ["mass_kg", "energy_kwh", "motor_mass_kg", "battery_mass_kg"]
-        .map(String::from)
-        .to_vec();
+    let mut h: Vec<String> = (total_columns(study).into_iter())
+        .map(|c| c.map_or("battery_mass_kg", Objective::column).to_string())
+        .collect();
     for d in &study.drives {
         for c in drive_columns(d.kind()) {
             h.push(format!("{}_{c}", d.name));
@@ -118,14 +178,12 @@ fn drive_columns(kind: crate::study::Kind) -> &'static [&'static str] {
 }
 
 fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> {
+    use crate::numfmt::{fmt, fmt_echo, fmt_echo_opt as opt};
     use crate::study::DriveKind;
-    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
-    let mut r = vec![
-        s.mass_kg.to_string(),
-        s.energy_kwh.to_string(),
-        s.motor_mass_kg.to_string(),
-        s.battery_mass_kg.to_string(),
-    ];
+    let mut r: Vec<String> = (total_columns(study).into_iter())
+        .map(|c| c.map_or(Some(s.battery_mass_kg), |k| s.total(k)))
+        .map(|v| v.map_or(String::new(), fmt))
+        .collect();
     for (m, d) in s.members.iter().zip(&study.drives) {
         r.push(m.design_id.map_or(String::new(), |i| i.to_string()));
         r.push(m.motor_id.clone());
@@ -138,7 +196,7 @@ fn set_row(study: &crate::study::Study, s: &summary::SetSummary) -> Vec<String> 
                 r.extend([opt(m.set_point_rpm), opt(m.open_fraction), opt(m.period_s)]);
             }
             DriveKind::Pump(p) => {
-                r.push(crate::units::rad_s_to_rpm(p.pump_speed_rad_s).to_string());
+                r.push(fmt_echo(crate::units::rad_s_to_rpm(p.pump_speed_rad_s)));
             }
         }
     }
@@ -164,7 +222,8 @@ fn csv_bytes(
 
 /// Writes the files of a run that come after the sweep into `dir` (`designs.csv` was
 /// streamed during it): `checks.csv` (every check of every design, tidy), `pareto.csv`
-/// (every Pareto-optimal set, by mass), `best.csv` (the minimum-mass and minimum-energy sets)
+/// (every Pareto-optimal set, by its objectives in the study's order), `best.csv` (the set
+/// best in each objective)
 /// and `summary.json`, each atomically. Returns the summary and the paths written.
 pub fn write_run(
     dir: &Path,
@@ -182,22 +241,19 @@ pub fn write_run(
     };
     let rows: Vec<Vec<String>> = (result.sets.front.iter().enumerate())
         .filter_map(|(k, p)| {
-            let s = summary::SetSummary::of(study, result, p)?;
+            let s = summary::SetSummary::of(ctx, result, p)?;
             let mut r = vec![(k + 1).to_string()];
             r.extend(set_row(study, &s));
             Some(r)
         })
         .collect();
     atomic_write(&pareto_path, &csv_bytes(&pareto_path, lead("rank"), &rows)?)?;
-    let sum = summary::Summary::new(study, result);
+    let sum = summary::Summary::new(ctx, result);
     let best_path = dir.join("best.csv");
     let mut best = Vec::new();
-    for (name, s) in [
-        ("min_mass", &sum.best_sets.min_mass),
-        ("min_energy", &sum.best_sets.min_energy),
-    ] {
-        if let Some(s) = s {
-            let mut r = vec![name.to_string()];
+    for b in &sum.best_sets.by_objective {
+        if let Some(s) = &b.set {
+            let mut r = vec![b.objective.to_string()];
             r.extend(set_row(study, s));
             best.push(r);
         }

@@ -9,8 +9,8 @@ use toml::Spanned;
 
 use super::raw::{self, Num};
 use super::{
-    Battery, Bus, Dcdc, DriveKind, DriveStudy, Kind, MotorSelection, SimulationSettings, Study,
-    Temperatures,
+    Battery, Bus, Dcdc, DriveKind, DriveStudy, Kind, MotorSelection, Objective, Objectives,
+    SimulationSettings, Study, Temperatures,
 };
 
 mod duty;
@@ -400,6 +400,7 @@ pub(super) fn study(
     );
     let temperatures = temperatures(&mut c, &file.thermal);
     let bus = file.bus.as_ref().map(|b| bus(&mut c, b));
+    let objectives = objectives(&mut c, file.objectives.as_ref());
     let mut drives = drives;
     usable_inverters(&mut c, &file, &mut drives, bus.as_ref());
     if !c.problems.is_empty() {
@@ -418,8 +419,47 @@ pub(super) fn study(
         battery,
         temperatures,
         bus,
+        objectives,
         source_hash,
+        source_text: text.to_owned(),
     })
+}
+
+/// `[objectives] minimize`: two or three distinct names (default: motor mass and energy).
+fn objectives(c: &mut Checker<'_>, o: Option<&raw::ObjectivesFile>) -> Objectives {
+    let Some(o) = o else {
+        return Objectives::default();
+    };
+    let mut list = Vec::new();
+    for (k, name) in o.minimize.get_ref().iter().enumerate() {
+        match Objective::parse(name.get_ref()) {
+            Some(x) => list.push(x),
+            None => c.push(
+                name.span(),
+                &format!("objectives.minimize[{k}]"),
+                format!("{:?}", name.get_ref()),
+                Objectives::accepted(),
+            ),
+        }
+    }
+    let named = list.len() == o.minimize.get_ref().len();
+    match Objectives::new(list) {
+        Some(x) => x,
+        None => {
+            if named {
+                let names: Vec<&str> = (o.minimize.get_ref().iter())
+                    .map(|n| n.get_ref().as_str())
+                    .collect();
+                c.push(
+                    o.minimize.span(),
+                    "objectives.minimize",
+                    format!("{names:?}"),
+                    Objectives::accepted(),
+                );
+            }
+            Objectives::default()
+        }
+    }
 }
 
 fn bus(c: &mut Checker<'_>, b: &Spanned<raw::BusFile>) -> Bus {
@@ -1008,7 +1048,10 @@ pub(crate) fn ratio_grid(lo: f64, hi: f64, step: f64) -> Vec<f64> {
         return vec![lo];
     }
     let n = ((hi - lo) / step + 1e-9).floor() as usize;
-    (0..=n).map(|k| lo + k as f64 * step).collect()
+    // `lo + k·step` as the decimals the study wrote (9.5, not 9.499999999999998).
+    (0..=n)
+        .map(|k| crate::numfmt::snap(lo + k as f64 * step))
+        .collect()
 }
 
 #[cfg(test)]
@@ -1021,6 +1064,8 @@ mod tests {
         assert_eq!(g.len(), 101);
         assert!((g[100] - 16.0).abs() < 1e-12);
         assert!((g[37] - 9.7).abs() < 1e-12);
+        assert_eq!(g[35].to_string(), "9.5");
+        assert!(g.iter().all(|r| !crate::numfmt::is_noisy(&r.to_string())));
         assert_eq!(ratio_grid(10.0, 10.0, 0.5), vec![10.0]);
     }
 }
