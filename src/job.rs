@@ -10,6 +10,11 @@
 //!    the report.
 //!
 //! No printing: the caller gets what happened (rows resumed, files written) as data.
+//!
+//! [`simulate`] is the other job: one design of one drive into a folder (the command line's
+//! `simulate`).
+
+pub mod simulate;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};

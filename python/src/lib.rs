@@ -493,8 +493,8 @@ fn simulate_into(
             step_s,
             out: dir,
         };
-        py.detach(|| simulate::run(&args, &s, &catalog))
-            .map_err(|f| f.into_py_err(py))
+        py.detach(|| simulate::run(args, &s, &catalog))
+            .map_err(|e| simulate::py_err(py, e))
     })
 }
 

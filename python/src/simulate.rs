@@ -1,20 +1,13 @@
-//! `motorsizer simulate` without the command line: one design of one drive into a folder
-//! (`trace.csv`, `summary.json`, the figures), the computation of `src/cli/simulate_cmd.rs`
-//! without its printing. The pytest suite checks the files against the command line's, byte
-//! for byte, so the two cannot drift apart unseen.
+//! `motorsizer simulate` without the command line: [`motorsizer::job::simulate::run`] with the
+//! arguments spelled as Python keywords in messages, its errors as Python exceptions. The
+//! computation is the library's, so the files are the command line's, byte for byte (the
+//! pytest suite checks them).
 
 use std::path::PathBuf;
 
-use motorsizer::catalog::{Catalog, Motor, Role};
-use motorsizer::output::{
-    self,
-    simulation::{FanSimulation, TractionSimulation},
-};
-use motorsizer::reference::motor_for;
-use motorsizer::sim::{self, DormandPrince45, FanRunOptions, Rk4, Tolerance};
-use motorsizer::study::{DriveKind, FanStudy, RoadSource, Study, TractionStudy};
-use motorsizer::sweep::Params;
-use motorsizer::units::rpm_to_rad_s;
+use motorsizer::catalog::Catalog;
+use motorsizer::job::simulate::{ArgStyle, SimulateJobError, SimulateRequest};
+use motorsizer::study::Study;
 use pyo3::prelude::*;
 
 /// The arguments of `motorsizer simulate`, the study's name in messages (`origin`) first.
@@ -30,371 +23,27 @@ pub struct Args {
     pub out: PathBuf,
 }
 
-/// A failure: bad input (an [`crate::InputError`]) or not.
-pub struct Failure {
-    bad_input: bool,
-    message: String,
-}
-
-impl Failure {
-    fn bad_input(e: impl std::fmt::Display) -> Failure {
-        Failure {
-            bad_input: true,
-            message: e.to_string(),
-        }
-    }
-
-    fn other(e: impl std::fmt::Display) -> Failure {
-        Failure {
-            bad_input: false,
-            message: e.to_string(),
-        }
-    }
-
-    /// The Python exception.
-    pub fn into_py_err(self, py: Python<'_>) -> PyErr {
-        if self.bad_input {
-            crate::input_error1(py, self.message)
-        } else {
-            crate::other_error(self.message)
-        }
-    }
-}
-
-fn positive(name: &str, v: Option<f64>) -> Result<(), Failure> {
-    match v {
-        Some(x) if !(x.is_finite() && x > 0.0) => Err(Failure::bad_input(format!(
-            "{name}={x}: expected a finite number > 0"
-        ))),
-        _ => Ok(()),
-    }
-}
-
 /// `motorsizer simulate` of `study` (validated, with its catalog) into `args.out`.
-pub fn run(args: &Args, study: &Study, catalog: &Catalog) -> Result<(), Failure> {
-    positive("ratio", args.ratio)?;
-    positive("speed_rpm", args.speed_rpm)?;
-    positive("step_s", args.step_s)?;
-    let Some(d) = study.drives.iter().position(|d| d.name == args.drive) else {
-        return Err(Failure::bad_input(format!(
-            "drive={:?}: the study {} has the drives {}",
-            args.drive,
-            args.origin,
-            study
-                .drives
-                .iter()
-                .map(|d| format!("{:?} ({})", d.name, d.kind().as_str()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )));
+pub fn run(args: Args, study: &Study, catalog: &Catalog) -> Result<(), SimulateJobError> {
+    let req = SimulateRequest {
+        drive: args.drive,
+        motor: args.motor,
+        ratio: args.ratio,
+        speed_rpm: args.speed_rpm,
+        seed: args.seed,
+        cycle: args.cycle,
+        step_s: args.step_s,
+        study_origin: args.origin,
+        style: ArgStyle::Keywords,
     };
-    if args.cycle.is_some() && !matches!(study.drives[d].kind, DriveKind::Traction(_)) {
-        return Err(Failure::bad_input(format!(
-            "cycle drives a traction drive, and {} is a {} drive (a cycle's power columns \
-             reach a pump drive through a shift phase's pto_drive)",
-            args.drive,
-            study.drives[d].kind().as_str()
-        )));
-    }
-    match &study.drives[d].kind {
-        DriveKind::Fan(f) => fan(args, study, f, catalog),
-        DriveKind::Traction(t) => traction(args, study, t, catalog),
-        DriveKind::Pump(_) | DriveKind::Duty(_) => cycle(args, study, d, catalog),
-    }
+    motorsizer::job::simulate::run(study, catalog, &req, &args.out).map(|_| ())
 }
 
-/// A pump or duty design on its exact load cycle.
-fn cycle(args: &Args, study: &Study, d: usize, catalog: &Catalog) -> Result<(), Failure> {
-    let drive = &study.drives[d];
-    let Some(id) = &args.motor else {
-        return Err(Failure::bad_input(format!(
-            "simulate(drive={:?}): give motor=ID (a {} drive has no reference motor)",
-            drive.name,
-            drive.kind().as_str()
-        )));
-    };
-    let motor = catalog.index_of(id).ok_or_else(|| {
-        Failure::bad_input(format!(
-            "motor={id:?}: not in the catalog {}",
-            catalog.name()
-        ))
-    })?;
-    let params = match &drive.kind {
-        DriveKind::Duty(u) => Params::Duty {
-            ratio: args.ratio.unwrap_or(u.gearbox.ratio),
-        },
-        _ => Params::Pump,
-    };
-    let ctx = motorsizer::sweep::Context::new(study, catalog).map_err(Failure::bad_input)?;
-    let spec = motorsizer::sweep::DesignSpec {
-        drive: d,
-        motor,
-        params,
-        inverter: (!drive.inverters.is_empty()).then_some(0),
-    };
-    let (o, judged) = ctx.evaluate_judged(spec, None);
-    let mut trace = String::from("time_s,torque_nm,motor_speed_rpm\n");
-    for p in &judged.points {
-        trace.push_str(&format!(
-            "{},{},{}\n",
-            p.time_s,
-            p.torque_nm,
-            motorsizer::units::rad_s_to_rpm(p.speed_rad_s)
-        ));
-    }
-    let trace_path = args.out.join("trace.csv");
-    output::atomic_write(&trace_path, trace.as_bytes()).map_err(Failure::other)?;
-    let summary = output::simulation::CycleSimulation::new(&study.name, &drive.name, &o);
-    let summary_path = args.out.join("summary.json");
-    output::write_json(&summary_path, &summary).map_err(Failure::other)?;
-    Ok(())
-}
-
-fn fan(args: &Args, study: &Study, f: &FanStudy, catalog: &Catalog) -> Result<(), Failure> {
-    let motor = match &args.motor {
-        Some(id) => {
-            Some(motor_for(catalog, "motor", id, &[Role::Fan]).map_err(Failure::bad_input)?)
-        }
-        None => None,
-    };
-    let params = motorsizer::simulate::fan_params(
-        f,
-        &study.simulation,
-        motor,
-        args.speed_rpm.map(rpm_to_rad_s),
-    )
-    .map_err(Failure::other)?;
-    let mut options = FanRunOptions {
-        keep_trace: true,
-        cont_torque_nm: motor.map(|m| m.cont_torque_nm),
-        ..FanRunOptions::default()
-    };
-    let (run, integrator) = match args.step_s {
-        Some(h) => {
-            options.step_s = Some(h);
-            (sim::run_fan_with(&params, &options, &Rk4), "rk4")
-        }
-        None => {
-            options.adaptive = Some(Tolerance::default());
-            (
-                sim::run_fan_with(&params, &options, &DormandPrince45),
-                "dormand-prince-45",
-            )
-        }
-    };
-    let run = run.map_err(Failure::other)?;
-    let mut trace = Vec::new();
-    sim::write_trace_csv(run.trace.as_deref().unwrap_or(&[]), &mut trace)
-        .map_err(Failure::other)?;
-    let trace_path = args.out.join("trace.csv");
-    output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
-    let (f7, f8) = motorsizer::plots::figures::fig7_8(&run).map_err(Failure::other)?;
-    write_plots(&args.out, &[f7, f8])?;
-    let summary = FanSimulation::new(
-        &study.name,
-        motor.map(|m| m.id.as_str()),
-        &params,
-        &run,
-        integrator,
-    );
-    let summary_path = args.out.join("summary.json");
-    output::write_json(&summary_path, &summary).map_err(Failure::other)?;
-    Ok(())
-}
-
-fn traction(
-    args: &Args,
-    study: &Study,
-    t: &TractionStudy,
-    catalog: &Catalog,
-) -> Result<(), Failure> {
-    let motor = traction_motor(args, t, catalog)?;
-    let v = study
-        .vehicle
-        .as_ref()
-        .expect("a traction study has a vehicle");
-    let params = motorsizer::simulate::traction_params(v, t, &study.simulation, motor, args.ratio)
-        .map_err(Failure::other)?;
-    let seed = args
-        .seed
-        .unwrap_or_else(|| motorsizer::simulate::profile_seed(study.seed, 0));
-    let cycle = match &args.cycle {
-        Some(path) => Some(
-            motorsizer::sim::cycle_file::load(path, &Default::default())
-                .map_err(Failure::bad_input)?,
-        ),
-        None => None,
-    };
-    let profile = match &cycle {
-        Some(c) => c.profile.clone(),
-        None => traction_profile(t, seed)?,
-    };
-    let (run, integrator) = run_traction_loop(args, &params, &profile)?;
-    let mut trace = Vec::new();
-    sim::write_traction_trace_csv(run.trace.as_deref().unwrap_or(&[]), &mut trace)
-        .map_err(Failure::other)?;
-    let trace_path = args.out.join("trace.csv");
-    output::atomic_write(&trace_path, &trace).map_err(Failure::other)?;
-    traction_plots(args, &run, motor)?;
-    let seed_used = match (&t.road, &cycle) {
-        (RoadSource::Random(_), None) => Some(seed),
-        _ => None,
-    };
-    let mut summary =
-        TractionSimulation::new(&study.name, &motor.id, seed_used, &params, &run, integrator);
-    if let (Some(c), Some(path)) = (&cycle, &args.cycle) {
-        summary.cycle = Some(cycle_run(args, study, catalog, (path, c), &run, motor)?);
-    }
-    let summary_path = args.out.join("summary.json");
-    output::write_json(&summary_path, &summary).map_err(Failure::other)?;
-    Ok(())
-}
-
-/// The design judged with the cycle at `path` as its load case (the study's traction drive
-/// with that road, one run), and the cycle's energies from the loop's run.
-fn cycle_run(
-    args: &Args,
-    study: &Study,
-    catalog: &Catalog,
-    (path, c): (&PathBuf, &motorsizer::sim::cycle_file::CycleFile),
-    run: &sim::TractionRun,
-    motor: &Motor,
-) -> Result<output::simulation::CycleRun, Failure> {
-    let mut s = study.clone();
-    let d = (s.drives.iter())
-        .position(|x| x.name == args.drive)
-        .expect("the drive was found");
-    let DriveKind::Traction(t) = &mut s.drives[d].kind else {
-        unreachable!("checked to be a traction drive")
-    };
-    t.road = RoadSource::Csv(path.clone());
-    t.road_profiles = 1;
-    let ratio = args.ratio.unwrap_or(t.gearbox.ratio);
-    let ctx = motorsizer::sweep::Context::new(&s, catalog).map_err(Failure::bad_input)?;
-    let o = ctx.evaluate_spec(motorsizer::sweep::DesignSpec {
-        drive: d,
-        motor: catalog.index_of(&motor.id).expect("a catalog motor"),
-        params: Params::Traction { ratio },
-        inverter: (!s.drives[d].inverters.is_empty()).then_some(0),
-    });
-    let settings = motorsizer::sweep::evaluate::thermal_settings(study, motor);
-    let thermal =
-        motorsizer::thermal::ThermalModel::from_motor(motor, &settings).map_err(Failure::other)?;
-    let winding = o
-        .metrics
-        .thermal_peak_winding_c
-        .clamp(thermal.params.sink_temp_c, thermal.params.limit_c);
-    let rows = run.trace.as_deref().unwrap_or(&[]);
-    let points = motorsizer::sweep::mission::samples(rows);
-    let e = motorsizer::losses::mission_energy(&thermal.losses, &points, winding)
-        .map_err(Failure::other)?;
-    Ok(output::simulation::CycleRun {
-        file: path.display().to_string(),
-        format: c.format.as_str(),
-        duration_s: c.duration_s,
-        distance_m: c.distance_m,
-        net_elevation_m: c.net_elevation_m,
-        shaft_energy_kwh: motorsizer::units::j_to_kwh(e.shaft_j),
-        dc_energy_kwh: motorsizer::units::j_to_kwh(e.dc_net_j()),
-        checks: output::simulation::CheckSummary::of(&o),
-        feasible: o.feasible(),
-        binding_check: o.binding_check(),
-        message: o.message(),
-    })
-}
-
-/// The traction motor: `--motor`, else the study's reference motor.
-fn traction_motor<'a>(
-    args: &Args,
-    t: &TractionStudy,
-    catalog: &'a Catalog,
-) -> Result<&'a Motor, Failure> {
-    let id = match (&args.motor, &t.reference_motor) {
-        (Some(id), _) | (None, Some(id)) => id.clone(),
-        (None, None) => {
-            return Err(Failure::bad_input(
-                "simulate(drive=...): give motor=ID (the study names no \
-                 traction.reference_motor)",
-            ));
-        }
-    };
-    let key = if args.motor.is_some() {
-        "motor"
+/// The Python exception of `e`: an `InputError` for bad input, else a `MotorsizerError`.
+pub fn py_err(py: Python<'_>, e: SimulateJobError) -> PyErr {
+    if e.is_bad_input() {
+        crate::input_error1(py, e)
     } else {
-        "traction.reference_motor"
-    };
-    motor_for(catalog, key, &id, &[Role::Traction]).map_err(Failure::bad_input)
-}
-
-/// The road profile of the drive (a bad or missing CSV file is bad input).
-fn traction_profile(t: &TractionStudy, seed: u64) -> Result<sim::RoadProfile, Failure> {
-    motorsizer::simulate::road_profile(t, seed).map_err(|e| match &e {
-        motorsizer::simulate::SimulateError::Sim(sim::SimError::BadRows { .. })
-        | motorsizer::simulate::SimulateError::Sim(sim::SimError::Io { .. }) => {
-            Failure::bad_input(e)
-        }
-        _ => Failure::other(e),
-    })
-}
-
-/// The traction loop with its trace: RK4 with `--step-s`, else adaptive ROS34PW2 (with the
-/// integrator's name).
-fn run_traction_loop(
-    args: &Args,
-    params: &sim::TractionLoopParams,
-    profile: &sim::RoadProfile,
-) -> Result<(sim::TractionRun, &'static str), Failure> {
-    let mut options = sim::TractionRunOptions {
-        keep_trace: true,
-        ..sim::TractionRunOptions::default()
-    };
-    let (run, integrator) = match args.step_s {
-        Some(h) => {
-            options.step_s = Some(h);
-            options.adaptive = None;
-            (
-                sim::run_traction_with(params, profile, &options, &Rk4),
-                "rk4",
-            )
-        }
-        None => (sim::run_traction(params, profile, &options), "ros34pw2"),
-    };
-    Ok((run.map_err(Failure::other)?, integrator))
-}
-
-/// Figs. 3 and 4 and the operating points on the motor's envelopes, from the run's trace.
-fn traction_plots(args: &Args, run: &sim::TractionRun, motor: &Motor) -> Result<(), Failure> {
-    let rows = run.trace.as_deref().unwrap_or(&[]);
-    let mut tt = motorsizer::plots::TractionTrace::default();
-    for r in rows {
-        tt.time_s.push(r.time_s);
-        tt.grade_pct.push(r.grade_pct);
-        tt.speed_ref_kmh.push(r.speed_ref_kmh);
-        tt.speed_kmh.push(r.speed_kmh);
-        tt.torque_nm.push(r.torque_nm);
+        crate::other_error(e)
     }
-    let (f3, f4) = motorsizer::plots::figures::fig3_4(&tt, Some(motor)).map_err(Failure::other)?;
-    let env = motorsizer::plots::figures::operating_points(
-        "envelope-traction",
-        &motorsizer::plots::EnvelopePoints {
-            motor: motor.id.clone(),
-            drive: args.drive.clone(),
-            continuous: motor.continuous_envelope(),
-            peak: motor.peak_envelope(),
-            points: rows
-                .iter()
-                .map(|r| (r.motor_speed_rpm, r.torque_nm))
-                .collect(),
-        },
-    )
-    .map_err(Failure::other)?;
-    write_plots(&args.out, &[f3, f4, env])
-}
-
-fn write_plots(dir: &std::path::Path, figs: &[motorsizer::plots::Figure]) -> Result<(), Failure> {
-    for f in figs {
-        let p = dir.join("plots").join(format!("{}.svg", f.id));
-        output::atomic_write(&p, f.svg.as_bytes()).map_err(Failure::other)?;
-    }
-    Ok(())
 }
