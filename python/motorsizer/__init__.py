@@ -4,7 +4,7 @@ catalogs, with studies as dicts and results as pandas DataFrames.
 >>> import motorsizer
 >>> study = motorsizer.Study.load("studies/sweeper.toml")
 >>> result = motorsizer.run(study.with_changes({"vehicle.mass_kg": 4000}))
->>> result.best            # the minimum-mass and minimum-energy drive sets
+>>> result.best            # the best drive set in each of the study's objectives
 >>> result.write("results/sweeper-4000")   # the files of `motorsizer run`, byte for byte
 
 Errors of a study or catalog raise :class:`InputError`, whose ``errors`` lists every problem
@@ -407,12 +407,18 @@ class Result:
 
     @property
     def pareto(self) -> pd.DataFrame:
-        """``pareto.csv``: the Pareto-optimal drive sets, by mass."""
+        """``pareto.csv``: the Pareto-optimal drive sets, ``rank`` 1… in the order of the
+        study's objectives (``[objectives] minimize``, default motor mass then energy per
+        shift); after ``rank`` one column per objective (``motor_mass_kg``,
+        ``energy_per_shift_kwh``, …), then the sets' other totals, then per drive
+        ``<drive>_design_id``, ``<drive>_motor_id`` and its parameters."""
         return _frame(self.files["pareto.csv"])
 
     @property
     def best(self) -> pd.DataFrame:
-        """``best.csv``: the minimum-mass and minimum-energy sets."""
+        """``best.csv``: the set best in each of the study's objectives, one row each, named in
+        ``objective`` (``motor_mass``, ``energy_per_shift``, …); the columns of
+        :attr:`pareto` after it."""
         return _frame(self.files["best.csv"])
 
     @property

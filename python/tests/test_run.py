@@ -71,15 +71,45 @@ def test_frames_columns_and_dtypes(small_run, small_cli):
     ]
     assert c["pass"].dtype == bool and c["margin"].dtype == "float64"
 
+    # pareto.csv and best.csv: rank (objective), the study's objectives' columns, the other
+    # totals, the drives' groups; the names from the command line's files.
+    objectives = [o["objective"] for o in small_cli_summary(small_cli)["best_sets"]["by_objective"]]
+    columns = [
+        o["column"]
+        for o in small_cli_summary(small_cli)["best_sets"]["by_objective"][0]["set"]["objectives"]
+    ]
+    assert objectives == ["motor_mass", "energy_per_shift"]  # the default [objectives]
+    assert columns == ["motor_mass_kg", "energy_per_shift_kwh"]
+
     p = small_run.pareto
-    assert list(p.columns[:5]) == ["rank", "mass_kg", "energy_kwh", "motor_mass_kg", "battery_mass_kg"]
-    assert p["rank"].dtype == "int64" and p["traction_design_id"].dtype == "int64"
-    assert pd.api.types.is_string_dtype(p["traction_motor_id"])
-    assert p["mass_kg"].is_monotonic_increasing
+    header = small_cli["pareto.csv"].decode().splitlines()[0].split(",")
+    assert list(p.columns) == header
+    assert list(p.columns[: 1 + len(columns)]) == ["rank", *columns]
+    assert len(p) >= 2
+    assert p["rank"].dtype == "int64" and list(p["rank"]) == list(range(1, len(p) + 1))
+    for col in p.columns:
+        if col == "rank" or col.endswith("_design_id"):
+            assert p[col].dtype == "int64", col
+        elif col.endswith("_motor_id") or col.endswith("_inverter_id"):
+            assert pd.api.types.is_string_dtype(p[col]), col
+        else:
+            assert p[col].dtype == "float64", col
+    assert p[columns[0]].is_monotonic_increasing  # ranked by the first objective
+    assert p[columns[1]].is_monotonic_decreasing  # and so down the second, on a front
 
     b = small_run.best
-    assert list(b["objective"]) == ["min_mass", "min_energy"]
-    assert b["mass_kg"].iloc[0] <= b["mass_kg"].iloc[1]
+    header = small_cli["best.csv"].decode().splitlines()[0].split(",")
+    assert list(b.columns) == header
+    assert list(b.columns) == ["objective", *p.columns[1:]]
+    assert list(b["objective"]) == objectives
+    assert pd.api.types.is_string_dtype(b["objective"])
+    assert b[columns[0]].idxmin() == 0 and b[columns[1]].idxmin() == 1
+    assert b[columns[0]].iloc[0] == p[columns[0]].min()
+    assert b[columns[1]].iloc[1] == p[columns[1]].min()
+
+
+def small_cli_summary(small_cli) -> dict:
+    return json.loads(small_cli["summary.json"])
 
 
 def test_figures_are_svg(small_run):
@@ -92,12 +122,17 @@ def test_figures_are_svg(small_run):
 
 def test_the_default_study(cli):
     """The default study once (about 30 s on 2 cores): the best sets, as the issue's
-    one-liner prints them."""
+    one-liner prints them: one per objective, in the study's order."""
     r = ms.run(ms.Study.load("studies/sweeper.toml"), progress=False)
     best = r.best
-    assert list(best["objective"]) == ["min_mass", "min_energy"]
+    assert list(best["objective"]) == ["motor_mass", "energy_per_shift"]
+    assert [o["objective"] for o in r.summary["best_sets"]["by_objective"]] == list(best["objective"])
     assert r.summary["sweep"]["designs"] == len(r.designs) or len(r.designs) > 10_000
-    assert best["mass_kg"].notna().all()
+    assert best[["motor_mass_kg", "energy_per_shift_kwh", "set_mass_kg"]].notna().all().all()
+    assert best["motor_mass_kg"].iloc[0] <= best["motor_mass_kg"].iloc[1]
+    assert best["energy_per_shift_kwh"].iloc[1] <= best["energy_per_shift_kwh"].iloc[0]
+    printed = str(best)
+    assert "motor_mass" in printed and "energy_per_shift" in printed
 
 
 @pytest.mark.parametrize(
