@@ -632,3 +632,51 @@ fn write_plots(dir: &Path, figs: &[Figure]) -> Result<Vec<PathBuf>, SimulateJobE
     }
     Ok(paths)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_spell_the_arguments_as_flags_or_keywords() {
+        let not_positive = |style| SimulateJobError::NotPositive {
+            style,
+            arg: Arg::SpeedRpm,
+            value: 0.0,
+        };
+        assert_eq!(
+            not_positive(ArgStyle::Flags).to_string(),
+            "--speed-rpm 0: expected a finite number > 0"
+        );
+        assert_eq!(
+            not_positive(ArgStyle::Keywords).to_string(),
+            "speed_rpm=0: expected a finite number > 0"
+        );
+        let unknown = |style| SimulateJobError::UnknownDrive {
+            style,
+            drive: "nope".into(),
+            study: "s.toml".into(),
+            drives: vec![("fan".into(), Kind::Fan)],
+        };
+        assert_eq!(
+            unknown(ArgStyle::Flags).to_string(),
+            r#"--drive "nope": the study s.toml has the drives "fan" (fan)"#
+        );
+        assert_eq!(
+            unknown(ArgStyle::Keywords).to_string(),
+            r#"drive="nope": the study s.toml has the drives "fan" (fan)"#
+        );
+        let no_motor = SimulateJobError::NoMotor {
+            style: ArgStyle::Keywords,
+            drive: "hydraulic".into(),
+            reason: "a pump drive has no reference motor".into(),
+        };
+        assert_eq!(
+            no_motor.to_string(),
+            r#"simulate(drive="hydraulic"): give motor=ID (a pump drive has no reference motor)"#
+        );
+        assert!(not_positive(ArgStyle::Flags).is_bad_input() && no_motor.is_bad_input());
+        let diverged = SimulateJobError::Run(SimError::Unreachable("x".into()));
+        assert!(!diverged.is_bad_input());
+    }
+}
