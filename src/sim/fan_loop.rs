@@ -24,7 +24,9 @@ use serde::Serialize;
 
 use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
 use super::control::{FirstOrderLag, PiController, PiGains};
-use super::engine::{LoadCycle, PieceCursor, RunSpan, System, Tolerance, integrate};
+use super::engine::{LoadCycle, PieceCursor, RunSpan, StepSample, System, Tolerance, integrate};
+
+mod plateau;
 use super::integrator::{Integrator, Rk4};
 use super::{SimError, default_step_s};
 use crate::envelope::Envelope;
@@ -462,7 +464,7 @@ pub fn run_fan_with<I: Integrator>(
     };
     // The end sample of one step is the start sample of the next unless the input jumped.
     let mut prev: Option<(FanInput, FanOutputs)> = None;
-    let stats = integrate(&system, &mut schedule, integrator, x0, &span, |s| {
+    let mut observe = |s: &StepSample<3, FanInput>| {
         let o0 = match prev.take() {
             Some((u, o)) if u == s.u0 => o,
             _ => system.outputs(s.t0_s, &s.x0, &s.u0),
@@ -474,7 +476,22 @@ pub fn run_fan_with<I: Integrator>(
             tr.push(trace_row(s.t1_s, &o1, &s.u1));
         }
         prev = Some((s.u1, o1));
-    })?;
+    };
+    // Adaptive runs without a late window skip each damper phase's plateau (`plateau`);
+    // fixed steps integrate every step (the reference).
+    let stats = if options.adaptive.is_some() && from_s == 0.0 {
+        let phases = plateau::Phases::new(schedule.breakpoints_s(), end_s);
+        plateau::integrate_phases(
+            &system,
+            &mut schedule,
+            integrator,
+            &span,
+            &phases,
+            &mut observe,
+        )?
+    } else {
+        integrate(&system, &mut schedule, integrator, x0, &span, &mut observe)?
+    };
     Ok(FanRun {
         summary: acc.summary(),
         startup_s,
