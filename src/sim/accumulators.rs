@@ -124,16 +124,7 @@ impl Accumulators {
         let h = s1.t_s - s0.t_s;
         self.duration_s += h;
         for s in [s0, sm, s1] {
-            let a = s.torque_nm.abs();
-            if a > self.peak_torque_nm {
-                self.peak_torque_nm = a;
-                self.peak_torque_time_s = s.t_s;
-            }
-            let e = s.speed_error.abs();
-            if s.t_s >= self.settings.settle_s && e > self.max_speed_error {
-                self.max_speed_error = e;
-                self.max_speed_error_time_s = s.t_s;
-            }
+            self.extremes(s);
         }
         let sq = |s: &OutputSample| s.torque_nm * s.torque_nm;
         self.torque_sq_int += simpson(h, sq(s0), sq(sm), sq(s1));
@@ -147,6 +138,35 @@ impl Accumulators {
         let neg = |s: &OutputSample| p(s).min(0.0);
         self.energy_motoring_j += simpson(h, pos(s0), pos(sm), pos(s1));
         self.energy_regen_j += simpson(h, neg(s0), neg(sm), neg(s1));
+    }
+
+    /// Take in the peak torque and the largest speed error of one sample.
+    #[inline(always)]
+    fn extremes(&mut self, s: &OutputSample) {
+        let a = s.torque_nm.abs();
+        if a > self.peak_torque_nm {
+            self.peak_torque_nm = a;
+            self.peak_torque_time_s = s.t_s;
+        }
+        let e = s.speed_error.abs();
+        if s.t_s >= self.settings.settle_s && e > self.max_speed_error {
+            self.max_speed_error = e;
+            self.max_speed_error_time_s = s.t_s;
+        }
+    }
+
+    /// Take in a sample between the samples of a step (an extremum located on the step's exact
+    /// solution) for the peak torque and the largest speed error only; ignored before the
+    /// window.
+    pub fn add_extremum(&mut self, s: &OutputSample) {
+        if s.t_s >= self.settings.from_s {
+            self.extremes(s);
+        }
+    }
+
+    /// The peak |torque| and the largest |speed error| so far.
+    pub fn extremes_so_far(&self) -> (f64, f64) {
+        (self.peak_torque_nm, self.max_speed_error)
     }
 
     /// The statistics so far.

@@ -64,12 +64,15 @@ use serde::Serialize;
 
 use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSummary};
 use super::control::{FirstOrderLag, PiController, PiGains};
-use super::engine::{LoadCycle, RunSpan, StepSample, System, Tolerance, integrate};
+use super::engine::{
+    IntegrationStats, LoadCycle, RunSpan, StepSample, System, Tolerance, integrate,
+};
 use super::integrator::{Integrator, Ros34Pw2};
 use super::road_profile::{RoadPoint, RoadProfile};
 use super::{SimError, default_step_s};
 use speed_limit::Mode;
 
+mod propagator;
 mod speed_limit;
 use crate::catalog::Motor;
 use crate::envelope::Envelope;
@@ -680,8 +683,11 @@ fn simpson(h: f64, a: f64, m: f64, b: f64) -> f64 {
     h / 6.0 * (a + 4.0 * m + b)
 }
 
-/// Run the traction closed loop with the default integrator, [`Ros34Pw2`] (adaptive to
-/// `options.adaptive`, by default [`TRACTION_TOLERANCE`]).
+/// Run the traction closed loop the default way: the exact piecewise-linear propagator
+/// ([`propagator`]: the closed loop's exact solution between the profile's breakpoints
+/// wherever it is linear), with [`Ros34Pw2`] adaptive to `options.adaptive` (by default
+/// [`TRACTION_TOLERANCE`]) wherever it is not (start-up, limits, speed ramps). With
+/// `options.adaptive = None` this is [`run_traction_with`] with fixed [`Ros34Pw2`] steps.
 ///
 /// # Errors
 /// As [`run_traction_with`].
@@ -690,11 +696,17 @@ pub fn run_traction(
     profile: &RoadProfile,
     options: &TractionRunOptions,
 ) -> Result<TractionRun, SimError> {
-    run_traction_with(params, profile, options, &Ros34Pw2)
+    if options.adaptive.is_none() {
+        return run_traction_with(params, profile, options, &Ros34Pw2);
+    }
+    let mut run = Run::new(params, profile, options)?;
+    let stats = propagator::propagate(&mut run, options)?;
+    run.finish(stats)
 }
 
 /// Run the traction closed loop (see the module doc) over `profile` with the given
-/// integrator, from the profile's first point to its last.
+/// integrator, from the profile's first point to its last: every step by `integrator` (the
+/// reference of [`run_traction`]'s propagator).
 ///
 /// Constant memory and no heap allocation in the step loop unless a trace is kept (the
 /// profile is cloned once for its cursor).
@@ -710,51 +722,84 @@ pub fn run_traction_with<I: Integrator>(
     options: &TractionRunOptions,
     integrator: &I,
 ) -> Result<TractionRun, SimError> {
-    params.validate()?;
-    let w = TractionWindow::new(params, profile, options)?;
-    let system = TractionSystem::new(params)?;
-    let mut road = profile.clone();
-    let u0 = road.value_at(w.t0, false);
-    let x0 = holding_state(&system, params, w.v0, &u0)?;
-    let mut tally = TractionTally {
-        from_s: w.from_s,
-        v_bound: speed_bound(&system, params, profile),
-        acc: Accumulators::new(AccumulatorSettings {
-            from_s: w.from_s,
-            settle_s: w.settle_s,
-            cont_torque_nm: params.cont_torque_nm,
-        }),
-        energy: TractionEnergy::default(),
-        peak_brake_force_n: 0.0f64,
-        trace: start_trace(options, &w, &system, &x0, &u0),
-        diverged_at: None,
-        prev: None,
-    };
-    let stops = [w.from_s];
+    let mut run = Run::new(params, profile, options)?;
+    let stops = [run.w.from_s];
     let span = RunSpan {
-        t_start_s: w.t0,
-        t_end_s: w.t_end,
-        step_s: w.step_s,
-        stops_s: if w.from_s > w.t0 { &stops } else { &[] },
+        t_start_s: run.w.t0,
+        t_end_s: run.w.t_end,
+        step_s: run.w.step_s,
+        stops_s: if run.w.from_s > run.w.t0 { &stops } else { &[] },
         adaptive: options.adaptive,
     };
-    let stats = integrate(&system, &mut road, integrator, x0, &span, |s| {
-        tally.on_step(&system, s)
+    let (system, tally) = (&run.system, &mut run.tally);
+    let stats = integrate(system, &mut run.road, integrator, run.x0, &span, |s| {
+        tally.on_step(system, s)
     })?;
-    if let Some((time_s, step_s)) = tally.diverged_at {
-        return Err(SimError::Diverged { time_s, step_s });
+    run.finish(stats)
+}
+
+/// One traction run being driven: its window, plant, road cursor, start state and tally.
+struct Run {
+    w: TractionWindow,
+    system: TractionSystem,
+    road: RoadProfile,
+    x0: [f64; 3],
+    tally: TractionTally,
+}
+
+impl Run {
+    /// The run of `params` over `profile` with `options`, checked, before its first step.
+    fn new(
+        params: &TractionLoopParams,
+        profile: &RoadProfile,
+        options: &TractionRunOptions,
+    ) -> Result<Run, SimError> {
+        params.validate()?;
+        let w = TractionWindow::new(params, profile, options)?;
+        let system = TractionSystem::new(params)?;
+        let mut road = profile.clone();
+        let u0 = road.value_at(w.t0, false);
+        let x0 = holding_state(&system, params, w.v0, &u0)?;
+        let tally = TractionTally {
+            from_s: w.from_s,
+            v_bound: speed_bound(&system, params, profile),
+            acc: Accumulators::new(AccumulatorSettings {
+                from_s: w.from_s,
+                settle_s: w.settle_s,
+                cont_torque_nm: params.cont_torque_nm,
+            }),
+            energy: TractionEnergy::default(),
+            peak_brake_force_n: 0.0f64,
+            trace: start_trace(options, &w, &system, &x0, &u0),
+            diverged_at: None,
+            prev: None,
+        };
+        Ok(Run {
+            w,
+            system,
+            road,
+            x0,
+            tally,
+        })
     }
-    Ok(TractionRun {
-        summary: tally.acc.summary(),
-        energy: tally.energy,
-        peak_brake_force_n: tally.peak_brake_force_n,
-        span_s: (w.t0, w.t_end),
-        step_s: w.step_s,
-        steps: stats.steps,
-        rejected_steps: stats.rejected,
-        final_state: stats.x_end,
-        trace: tally.trace,
-    })
+
+    /// The result, once the steps are taken.
+    fn finish(self, stats: IntegrationStats<3>) -> Result<TractionRun, SimError> {
+        if let Some((time_s, step_s)) = self.tally.diverged_at {
+            return Err(SimError::Diverged { time_s, step_s });
+        }
+        Ok(TractionRun {
+            summary: self.tally.acc.summary(),
+            energy: self.tally.energy,
+            peak_brake_force_n: self.tally.peak_brake_force_n,
+            span_s: (self.w.t0, self.w.t_end),
+            step_s: self.w.step_s,
+            steps: stats.steps,
+            rejected_steps: stats.rejected,
+            final_state: stats.x_end,
+            trace: self.tally.trace,
+        })
+    }
 }
 
 /// The time span, step, statistics window and start speed of a traction run, checked.
