@@ -5,8 +5,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use motorsizer::catalog::Catalog;
 use motorsizer::sim::{
     DormandPrince45, FanLoopParams, FanRunOptions, LoadCycle, RandomRoadSettings, RoadProfile,
-    Tolerance, TractionLoopParams, TractionLoopSettings, TractionRunOptions, run_fan, run_fan_with,
-    run_traction, run_traction_with,
+    Ros34Pw2, Tolerance, TractionLoopParams, TractionLoopSettings, TractionRunOptions, run_fan,
+    run_fan_with, run_traction, run_traction_with,
 };
 use motorsizer::simulate;
 use motorsizer::study::{RoadSource, Study};
@@ -58,9 +58,10 @@ fn road_profile_hour(c: &mut Criterion) {
 }
 
 /// The paper's traction case (EMRAX 268 MV CC, i = 10, c_rr 0.015, η 0.95) over a 1-hour
-/// Table 2 profile (grade changing every 5 s at ≤ 2 %/s, 5 km/h), from rest, no trace:
-/// default options (ROS34PW2, adaptive to `TRACTION_TOLERANCE`), and adaptive
-/// Dormand–Prince 5(4) for comparison (stability-bound by the 10 ms current loop).
+/// Table 2 profile (grade changing every 5 s at ≤ 2 %/s, 5 km/h), from rest: default
+/// options (the exact propagator, ROS34PW2 adaptive to `TRACTION_TOLERANCE` where the loop
+/// is not linear), without and with the trace; and for comparison ROS34PW2 on every step
+/// and adaptive Dormand–Prince 5(4) (stability-bound by the 10 ms current loop).
 fn traction_mission_hour(c: &mut Criterion) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("catalogs/motors.csv");
     let catalog = Catalog::load(&path).expect("catalog");
@@ -74,9 +75,30 @@ fn traction_mission_hour(c: &mut Criterion) {
     .expect("params");
     let profile = RoadProfile::random(&RandomRoadSettings::default()).expect("profile");
     let options = TractionRunOptions::default();
-    c.bench_function("traction_mission_1h_ros34pw2_adaptive", |b| {
+    c.bench_function("traction_mission_1h_exact", |b| {
         b.iter(|| {
             run_traction(black_box(&p), black_box(&profile), &options)
+                .unwrap()
+                .summary
+        })
+    });
+    // The same mission with the trace the design evaluation keeps (its thermal check and
+    // energy read it).
+    let traced = TractionRunOptions {
+        keep_trace: true,
+        ..Default::default()
+    };
+    c.bench_function("traction_mission_1h_exact_with_trace", |b| {
+        b.iter(|| {
+            run_traction(black_box(&p), black_box(&profile), &traced)
+                .unwrap()
+                .steps
+        })
+    });
+    // The reference integrator on every step (the default before the exact propagator).
+    c.bench_function("traction_mission_1h_ros34pw2_adaptive", |b| {
+        b.iter(|| {
+            run_traction_with(black_box(&p), black_box(&profile), &options, &Ros34Pw2)
                 .unwrap()
                 .summary
         })
