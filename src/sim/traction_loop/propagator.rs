@@ -28,11 +28,13 @@
 //!
 //! *Steps.* The propagation is exact for any step, so steps only set where the statistics
 //! (Simpson's rule in [`Accumulators`](crate::sim::Accumulators)) and the trace sample the
-//! solution: 1/32 s after a breakpoint, growing eightfold per step to at most 4 s (the
-//! slowest closed-loop pole is ≈ −9.5 s⁻¹, so the transient of a breakpoint has decayed by
-//! e⁻³ when the steps reach 0.28 s). The peak torque and the largest speed error between two
-//! samples are located on the exact solution (a root of their derivative by bisection) when
-//! they could be the run's.
+//! solution: 1/4 s after a breakpoint, then 2 s, then 4 s (the last step of a piece up to
+//! 1.5 times longer). A breakpoint kinks or steps the road load, and the loop smooths it
+//! (the speed integrates it, the lag filters the torque), so Simpson's rule on these steps
+//! keeps the statistics of the test missions within 1.3e-4 of the 1 ms reference
+//! (`tests/sim_propagator.rs`; 1/32 s first steps gave 0.8e-4 for 40 % more steps). The
+//! peak torque and the largest speed error between two samples are located on the exact
+//! solution (a root of their derivative by regula falsi) when they could be the run's.
 //!
 //! *Events and fallback.* A step is kept only if its midpoint and end are still in the mode
 //! (with a relative margin [`EDGE`]) and the drag error is below [`DRAG_TOL_N`]; otherwise
@@ -64,7 +66,7 @@ const BASE_S: f64 = 1.0 / 1_048_576.0;
 /// j < LEVELS (steps up to 16 s, so ≤ LEVELS products per map).
 const LEVELS: usize = 6;
 /// The first step after a breakpoint or a fallback, s.
-const FIRST_STEP_S: f64 = 1.0 / 32.0;
+const FIRST_STEP_S: f64 = 1.0 / 4.0;
 /// Each further step is GROWTH times longer, up to MAX_STEP_S (all dyadic: the tables' own
 /// steps).
 const GROWTH: f64 = 8.0;
