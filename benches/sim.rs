@@ -1,5 +1,6 @@
-//! Simulation benchmarks: the paper's fan duty, a 1-hour road profile, the 1-hour
-//! traction mission and the 835 s urban cycle on a speed-limited design.
+//! Simulation benchmarks: the paper's fan duty, a 1-hour road profile (on a 10 ms grid and
+//! at its breakpoints), the 1-hour traction mission and the 835 s urban cycle on a
+//! speed-limited design.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use motorsizer::catalog::Catalog;
@@ -54,6 +55,30 @@ fn road_profile_hour(c: &mut Criterion) {
             }
             acc
         })
+    });
+}
+
+/// Generate a 1-hour Table 2 profile and evaluate it at its breakpoints only (value from the
+/// left and the right and the next breakpoint at each), as the exact propagator walks it.
+fn road_profile_hour_breakpoints(c: &mut Criterion) {
+    let s = RandomRoadSettings::default();
+    c.bench_function("road_profile_1h_generate_and_eval_breakpoints", |b| {
+        b.iter(|| {
+            let mut p = RoadProfile::random(black_box(&s)).unwrap();
+            let (mut t, mut acc) = (0.0, 0.0);
+            while let Some(next) = p.next_breakpoint_after(t) {
+                if next <= t {
+                    break;
+                }
+                acc += p.value_at(next, true).grade_pct + p.value_at(next, false).grade_pct;
+                t = next;
+            }
+            acc
+        })
+    });
+    // Generation alone.
+    c.bench_function("road_profile_1h_generate", |b| {
+        b.iter(|| RoadProfile::random(black_box(&s)).unwrap())
     });
 }
 
@@ -122,7 +147,8 @@ fn traction_mission_hour(c: &mut Criterion) {
 /// One traction design of the sweeper study on the 835 s urban cycle
 /// (`tests/data/cycles/urban-835s.csv`, up to 80 km/h, grade −2…6 %): the EMRAX 348 HV LC at
 /// the study's lowest bus voltage, gear ratio 7, so its top speed (68 km/h) limits the
-/// vehicle for three phases of the cycle. Default options (ROS34PW2 adaptive), no trace.
+/// vehicle for three phases of the cycle. Default options (the exact propagator, ROS34PW2
+/// adaptive where the loop is not linear: here mostly, the cycle's speed ramps), no trace.
 /// Target: ≤ 20 ms per design.
 fn urban_835s_speed_limited(c: &mut Criterion) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -153,6 +179,7 @@ criterion_group!(
     benches,
     fan_paper_duty,
     road_profile_hour,
+    road_profile_hour_breakpoints,
     traction_mission_hour,
     urban_835s_speed_limited
 );
