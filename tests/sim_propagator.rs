@@ -1,13 +1,15 @@
 //! The traction loop's exact propagator (`run_traction`) against the reference integrators
 //! (`run_traction_with`: RK4 at a fixed 1 ms step, and ROS34PW2 adaptive on every step):
-//! peak torque, RMS torque, shaft and wheel energy and the winding peak of the thermal check
+//! peak torque, RMS torque, shaft and wheel energy, the DC energy of the trace (through the
+//! motor's loss model, as the energy check reads it) and the winding peak of the thermal check
 //! within 0.1 % on the paper study's missions, on missions of the default study
 //! (`studies/sweeper.toml`), and on a user cycle with limit events (the top speed's sliding
-//! mode on the 835 s urban cycle, torque saturation on a 30 % ramp).
+//! mode on the 835 s urban cycle; torque saturation on a 14.2 % climb).
 
 use std::path::Path;
 
 use motorsizer::catalog::{Catalog, Motor};
+use motorsizer::losses::{CalibrationSettings, LossModel, OperatingPoint, mission_energy};
 use motorsizer::sim::{
     RandomRoadSettings, Rk4, RoadProfile, Ros34Pw2, TractionLoopParams, TractionLoopSettings,
     TractionRun, TractionRunOptions, run_traction, run_traction_with,
@@ -17,6 +19,7 @@ use motorsizer::study::{RoadSource, Study};
 use motorsizer::sweep::mission::{bin, samples};
 use motorsizer::thermal::{ThermalModel, ThermalSettings};
 use motorsizer::traction::{Gearbox, Vehicle};
+use motorsizer::units::rpm_to_rad_s;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -56,7 +59,21 @@ fn winding_rise_k(motor: &Motor, run: &TractionRun) -> f64 {
     check.peak_winding_c - model.params.sink_temp_c
 }
 
-/// Peak, RMS, shaft and wheel energy and winding peak of `run` within 0.1 % of `reference`.
+/// Net DC energy of a run's trace through the motor's calibrated loss model (as the energy
+/// check reads the trace), J.
+fn dc_energy_j(motor: &Motor, run: &TractionRun) -> f64 {
+    let losses = LossModel::from_motor(motor, &CalibrationSettings::default()).unwrap();
+    let rows = run.trace.as_ref().unwrap().iter();
+    let points: Vec<OperatingPoint> = rows
+        .map(|r| OperatingPoint::new(r.time_s, r.torque_nm, rpm_to_rad_s(r.motor_speed_rpm)))
+        .collect();
+    mission_energy(&losses.model, &points, losses.eval_winding_temp_c)
+        .unwrap()
+        .dc_net_j()
+}
+
+/// Peak, RMS, shaft and wheel energy, the DC energy of the trace and the winding peak of
+/// `run` within 0.1 % of `reference`.
 fn assert_close(what: &str, motor: &Motor, run: &TractionRun, reference: &TractionRun) {
     let (s, q) = (run.summary, reference.summary);
     let pairs = [
@@ -67,6 +84,11 @@ fn assert_close(what: &str, motor: &Motor, run: &TractionRun, reference: &Tracti
             "wheel energy",
             run.energy.wheel_net_j(),
             reference.energy.wheel_net_j(),
+        ),
+        (
+            "DC energy of the trace",
+            dc_energy_j(motor, run),
+            dc_energy_j(motor, reference),
         ),
         (
             "winding peak",
@@ -179,7 +201,7 @@ fn a_user_cycle_at_the_top_speed_matches_the_1ms_reference() {
 }
 
 #[test]
-fn torque_saturation_on_a_steep_ramp_matches_the_1ms_reference() {
+fn torque_saturation_on_a_climb_matches_the_1ms_reference() {
     // 5 km/h up to a 14.2 % grade in 1 s, held 39 s, and down again, on a motor (peak
     // 230 N·m) that holds this grade only just: the climb's transient saturates the torque
     // for about 5 s (command clamped, anti-windup winding back, then released) before the
