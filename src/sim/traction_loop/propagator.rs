@@ -455,7 +455,7 @@ fn exact_step(
     (ok(&xm, &um) && ok(&x1, &u1)).then_some((s, [y0, y1]))
 }
 
-/// Regula falsi (Illinois) steps for an interior extremum.
+/// Largest number of (safeguarded Newton) steps for an interior extremum.
 const ROOT_STEPS: u32 = 12;
 
 /// Locates the interior maxima of |T| and of the speed error |V − v| (after the settle time)
@@ -484,7 +484,13 @@ fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: 
         if !(away(v0, d0) && !away(v1, d1) && v0 * v1 > 0.0) || bound < best {
             continue;
         }
-        let sc = root(|c| slope(&maps.apply(c, &y[0])), h, d0, d1);
+        // The slope and its rate at c: rows of M·y(c) and M·(M·y(c)).
+        let slope_and_rate = |c: f64| {
+            let my = maps.m * maps.apply(c, &y[0]);
+            let rate = scale * (maps.m.row(row) * my)[0];
+            (scale * my[row], rate)
+        };
+        let sc = root(slope_and_rate, h, d0);
         let tc = s.t0_s + sc;
         let x = unpack(&maps.apply(sc, &y[0]), maps.v_ref, kp);
         let u = run.road.value_at(tc, false);
@@ -493,26 +499,31 @@ fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: 
     }
 }
 
-/// A root of `f` in (0, h) with f(0) = `f0` and f(h) = `f1` of opposite signs, by the
-/// Illinois variant of regula falsi.
-fn root(f: impl Fn(f64) -> f64, h: f64, f0: f64, f1: f64) -> f64 {
-    let (mut a, mut fa, mut b, mut fb) = (0.0, f0, h, f1);
-    let mut c = 0.5 * h;
+/// A root in (0, h) of the function `f` gives with its derivative, f(0) = `f0` and f(h) of
+/// the opposite sign: Newton's method kept inside the bracket (bisection where a Newton step
+/// would leave it), until a step below 1e-9·h (the extremum's value is flat in its time).
+fn root(f: impl Fn(f64) -> (f64, f64), h: f64, f0: f64) -> f64 {
+    let (mut a, mut b, mut c) = (0.0, h, 0.5 * h);
     for _ in 0..ROOT_STEPS {
-        c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        let fc = f(c);
-        if fc == 0.0 || (b - a) < 1e-9 * h {
+        let (fc, dc) = f(c);
+        if fc == 0.0 {
             break;
         }
-        if (fc > 0.0) == (fa > 0.0) {
-            (a, fa) = (c, fc);
-            fb *= 0.5;
+        if (fc > 0.0) == (f0 > 0.0) {
+            a = c;
         } else {
-            (b, fb) = (c, fc);
-            fa *= 0.5;
+            b = c;
+        }
+        let newton = c - fc / dc;
+        let next = if newton > a && newton < b {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        let done = (next - c).abs() <= 1e-9 * h;
+        c = next;
+        if done {
+            break;
         }
     }
     c
