@@ -1,12 +1,13 @@
-//! Simulation benchmarks: the paper's fan duty, a 1-hour road profile, the 1-hour
-//! traction mission and the 835 s urban cycle on a speed-limited design.
+//! Simulation benchmarks: the paper's fan duty, a 1-hour road profile (on a 10 ms grid and
+//! at its breakpoints), the 1-hour traction mission and the 835 s urban cycle on a
+//! speed-limited design.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use motorsizer::catalog::Catalog;
 use motorsizer::sim::{
     DormandPrince45, FanLoopParams, FanRunOptions, LoadCycle, RandomRoadSettings, RoadProfile,
-    Tolerance, TractionLoopParams, TractionLoopSettings, TractionRunOptions, run_fan, run_fan_with,
-    run_traction, run_traction_with,
+    Ros34Pw2, Tolerance, TractionLoopParams, TractionLoopSettings, TractionRunOptions, run_fan,
+    run_fan_with, run_traction, run_traction_with,
 };
 use motorsizer::simulate;
 use motorsizer::study::{RoadSource, Study};
@@ -57,10 +58,35 @@ fn road_profile_hour(c: &mut Criterion) {
     });
 }
 
+/// Generate a 1-hour Table 2 profile and evaluate it at its breakpoints only (value from the
+/// left and the right and the next breakpoint at each), as the exact propagator walks it.
+fn road_profile_hour_breakpoints(c: &mut Criterion) {
+    let s = RandomRoadSettings::default();
+    c.bench_function("road_profile_1h_generate_and_eval_breakpoints", |b| {
+        b.iter(|| {
+            let mut p = RoadProfile::random(black_box(&s)).unwrap();
+            let (mut t, mut acc) = (0.0, 0.0);
+            while let Some(next) = p.next_breakpoint_after(t) {
+                if next <= t {
+                    break;
+                }
+                acc += p.value_at(next, true).grade_pct + p.value_at(next, false).grade_pct;
+                t = next;
+            }
+            acc
+        })
+    });
+    // Generation alone.
+    c.bench_function("road_profile_1h_generate", |b| {
+        b.iter(|| RoadProfile::random(black_box(&s)).unwrap())
+    });
+}
+
 /// The paper's traction case (EMRAX 268 MV CC, i = 10, c_rr 0.015, η 0.95) over a 1-hour
-/// Table 2 profile (grade changing every 5 s at ≤ 2 %/s, 5 km/h), from rest, no trace:
-/// default options (ROS34PW2, adaptive to `TRACTION_TOLERANCE`), and adaptive
-/// Dormand–Prince 5(4) for comparison (stability-bound by the 10 ms current loop).
+/// Table 2 profile (grade changing every 5 s at ≤ 2 %/s, 5 km/h), from rest: default
+/// options (the exact propagator, ROS34PW2 adaptive to `TRACTION_TOLERANCE` where the loop
+/// is not linear), without and with the trace; and for comparison ROS34PW2 on every step
+/// and adaptive Dormand–Prince 5(4) (stability-bound by the 10 ms current loop).
 fn traction_mission_hour(c: &mut Criterion) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("catalogs/motors.csv");
     let catalog = Catalog::load(&path).expect("catalog");
@@ -74,9 +100,30 @@ fn traction_mission_hour(c: &mut Criterion) {
     .expect("params");
     let profile = RoadProfile::random(&RandomRoadSettings::default()).expect("profile");
     let options = TractionRunOptions::default();
-    c.bench_function("traction_mission_1h_ros34pw2_adaptive", |b| {
+    c.bench_function("traction_mission_1h_exact", |b| {
         b.iter(|| {
             run_traction(black_box(&p), black_box(&profile), &options)
+                .unwrap()
+                .summary
+        })
+    });
+    // The same mission with the trace the design evaluation keeps (its thermal check and
+    // energy read it).
+    let traced = TractionRunOptions {
+        keep_trace: true,
+        ..Default::default()
+    };
+    c.bench_function("traction_mission_1h_exact_with_trace", |b| {
+        b.iter(|| {
+            run_traction(black_box(&p), black_box(&profile), &traced)
+                .unwrap()
+                .steps
+        })
+    });
+    // The reference integrator on every step (the default before the exact propagator).
+    c.bench_function("traction_mission_1h_ros34pw2_adaptive", |b| {
+        b.iter(|| {
+            run_traction_with(black_box(&p), black_box(&profile), &options, &Ros34Pw2)
                 .unwrap()
                 .summary
         })
@@ -100,7 +147,8 @@ fn traction_mission_hour(c: &mut Criterion) {
 /// One traction design of the sweeper study on the 835 s urban cycle
 /// (`tests/data/cycles/urban-835s.csv`, up to 80 km/h, grade −2…6 %): the EMRAX 348 HV LC at
 /// the study's lowest bus voltage, gear ratio 7, so its top speed (68 km/h) limits the
-/// vehicle for three phases of the cycle. Default options (ROS34PW2 adaptive), no trace.
+/// vehicle for three phases of the cycle. Default options (the exact propagator, ROS34PW2
+/// adaptive where the loop is not linear: here mostly, the cycle's speed ramps), no trace.
 /// Target: ≤ 20 ms per design.
 fn urban_835s_speed_limited(c: &mut Criterion) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -131,6 +179,7 @@ criterion_group!(
     benches,
     fan_paper_duty,
     road_profile_hour,
+    road_profile_hour_breakpoints,
     traction_mission_hour,
     urban_835s_speed_limited
 );
