@@ -98,6 +98,8 @@ fn assert_close(what: &str, motor: &Motor, run: &TractionRun, reference: &Tracti
     ];
     for (name, a, b) in pairs {
         eprintln!("{what}: {name} {a} vs {b} ({:.2e})", rel(a, b));
+    }
+    for (name, a, b) in pairs {
         assert!(rel(a, b) < 1e-3, "{what}: {name} {a} vs reference {b}");
     }
     // The regenerated energy is small or zero on uphill missions: against the larger of it
@@ -232,4 +234,38 @@ fn torque_saturation_on_a_climb_matches_the_1ms_reference() {
     // Time at the limit is an indicator integral, resolved to a fraction of a step: 1 %.
     let (a, b) = (run.summary.time_at_limit_s, r.summary.time_at_limit_s);
     assert!(rel(a, b) < 1e-2, "time at the limit {a} vs {b} s");
+}
+
+/// The phases of the default study's shift (speed ramps, stops and the grades of a hilly
+/// town): every figure within 0.1 % but the peak torque, which is at the end of a speed ramp,
+/// in a stretch the adaptive integrator takes: there ROS34PW2 alone finds the same peak
+/// (its steps, not the 1 ms grid), 0.14 % below the reference; within 0.2 %, and equal to
+/// ROS34PW2's within 1e-6. (docs/performance.md.)
+#[test]
+fn the_default_studys_route_cycles_match_the_1ms_reference() {
+    for cycle in [
+        "studies/cycles/sweeper-transport-out.csv",
+        "studies/cycles/sweeper-sweeping-loop.csv",
+    ] {
+        let (m, p, profile) = sweeper_design("emrax-348-lv-lc", 6.0, Some(cycle));
+        let r = reference(&p, &profile);
+        let ros = run_traction_with(&p, &profile, &traced(), &Ros34Pw2).unwrap();
+        let run = run_traction(&p, &profile, &traced()).unwrap();
+        let (peak, ros_peak, ref_peak) = (
+            run.summary.peak_torque_nm,
+            ros.summary.peak_torque_nm,
+            r.summary.peak_torque_nm,
+        );
+        assert!(
+            rel(peak, ref_peak) < 2e-3,
+            "{cycle}: peak {peak} vs {ref_peak}"
+        );
+        assert!(
+            rel(peak, ros_peak) < 1e-6 || rel(peak, ref_peak) < 1e-3,
+            "{cycle}: peak {peak}, ROS34PW2 {ros_peak}"
+        );
+        let mut run = run;
+        run.summary.peak_torque_nm = ref_peak;
+        assert_close(cycle, &m, &run, &r);
+    }
 }

@@ -584,7 +584,10 @@ fn run_traction_loop(
                 "rk4",
             )
         }
-        None => (sim::run_traction(params, profile, &options), "ros34pw2"),
+        None => (
+            sim::run_traction(params, profile, &options),
+            "exact+ros34pw2",
+        ),
     };
     Ok((run.map_err(SimulateJobError::Run)?, integrator))
 }

@@ -70,7 +70,8 @@ pub struct FanParameters {
     pub kp_nm_s_per_rad: f64,
     /// PI integral gain.
     pub ki_nm_per_rad: f64,
-    /// Integrator used.
+    /// Integrator used: `rk4` (fixed step), `exact+ros34pw2` (the exact propagator between the
+    /// profile's breakpoints, ROS34PW2 where the loop is not linear), or the fan's.
     pub integrator: &'static str,
     /// Nominal (or first) step.
     pub step_s: f64,

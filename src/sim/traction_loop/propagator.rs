@@ -28,11 +28,14 @@
 //!
 //! *Steps.* The propagation is exact for any step, so steps only set where the statistics
 //! (Simpson's rule in [`Accumulators`](crate::sim::Accumulators)) and the trace sample the
-//! solution: 1/4 s after a breakpoint, then 2 s, then 4 s (the last step of a piece up to
-//! 1.5 times longer). A breakpoint kinks or steps the road load, and the loop smooths it
-//! (the speed integrates it, the lag filters the torque), so Simpson's rule on these steps
-//! keeps the statistics of the test missions within 1.3e-4 of the 1 ms reference
-//! (`tests/sim_propagator.rs`; 1/32 s first steps gave 0.8e-4 for 40 % more steps). The
+//! solution: 1/64 s after a breakpoint, growing fourfold per step to 4 s (the last step of a
+//! piece up to 1.5 times longer). A breakpoint kinks or steps the road load, and the loop
+//! smooths it (the speed integrates it, the lag filters the torque), so Simpson's rule on
+//! these steps keeps the statistics of the test missions within 1.3e-4 of the 1 ms
+//! reference (`tests/sim_propagator.rs`). The trace, from which the DC energy and the
+//! winding temperature are computed, needs the short first step where a cycle's speed ramp
+//! ends (the torque falls within some 30 ms): 1/4 s first steps there gave +0.28 % DC
+//! energy (docs/performance.md). The
 //! peak torque and the largest speed error between two samples are located on the exact
 //! solution (a root of their derivative by regula falsi) when they could be the run's.
 //!
@@ -65,11 +68,12 @@ const BASE_S: f64 = 1.0 / 1_048_576.0;
 /// The tables hold e^{M·d·BASE_S·16^j} for each hexadecimal digit d = 1…15 of level
 /// j < LEVELS (steps up to 16 s, so ≤ LEVELS products per map).
 const LEVELS: usize = 6;
-/// The first step after a breakpoint or a fallback, s.
-const FIRST_STEP_S: f64 = 1.0 / 4.0;
+/// The first step after a breakpoint or a fallback, s: short enough for the trace to follow
+/// the torque's fall at the end of a speed ramp (some 30 ms; docs/performance.md).
+const FIRST_STEP_S: f64 = 1.0 / 64.0;
 /// Each further step is GROWTH times longer, up to MAX_STEP_S (all dyadic: the tables' own
 /// steps).
-const GROWTH: f64 = 8.0;
+const GROWTH: f64 = 4.0;
 /// The longest step but the last of a piece (which is at most 1.5 times longer), s.
 const MAX_STEP_S: f64 = 4.0;
 /// The integrator's stretch when the loop is not in an interior mode, s.
