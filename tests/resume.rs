@@ -52,7 +52,7 @@ fn a_killed_run_resumes_to_the_same_bytes() {
     let partial = dir.join("designs.csv.partial");
     let rows = |p: &Path| std::fs::read(p).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count());
     let mut killed_mid_run = false;
-    for attempt in 0..4 {
+    for attempt in 0..6 {
         let _ = std::fs::remove_dir_all(&dir);
         let mut child = motorsizer()
             .args(["run", MEDIUM, "--out"])
@@ -61,13 +61,20 @@ fn a_killed_run_resumes_to_the_same_bytes() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        // Wait for the first completed block, then kill at a random point of the rest.
+        // Wait for the first completed block, then kill at a random point of the first half of
+        // what is left of the run (as long as the uninterrupted one took); the last two
+        // attempts kill at once, so a loaded machine cannot make every attempt late.
         let t = Instant::now();
         while rows(&partial) < 2 && t.elapsed() < full * 2 {
             std::thread::sleep(Duration::from_millis(2));
         }
-        let f = 0.5 * random_fraction() / f64::from(1 + attempt);
-        std::thread::sleep(Duration::from_secs_f64(full.as_secs_f64() * f));
+        let left = full.saturating_sub(t.elapsed()).as_secs_f64();
+        let f = if attempt < 4 {
+            0.5 * random_fraction() / f64::from(1 + attempt)
+        } else {
+            0.0
+        };
+        std::thread::sleep(Duration::from_secs_f64(left * f));
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
         if rows(&partial) >= 2 && !dir.join("summary.json").exists() {
