@@ -683,9 +683,9 @@ fn simpson(h: f64, a: f64, m: f64, b: f64) -> f64 {
     h / 6.0 * (a + 4.0 * m + b)
 }
 
-/// Run the traction closed loop the default way: the exact piecewise-linear propagator
-/// ([`propagator`]: the closed loop's exact solution between the profile's breakpoints
-/// wherever it is linear), with [`Ros34Pw2`] adaptive to `options.adaptive` (by default
+/// Run the traction closed loop the default way: the exact piecewise-linear propagator (the
+/// private `sim::traction_loop::propagator`: the closed loop's exact solution between the
+/// profile's breakpoints wherever it is linear), with [`Ros34Pw2`] adaptive to `options.adaptive` (by default
 /// [`TRACTION_TOLERANCE`]) wherever it is not (start-up, limits, speed ramps). With
 /// `options.adaptive = None` this is [`run_traction_with`] with fixed [`Ros34Pw2`] steps.
 ///
