@@ -47,6 +47,31 @@ fn evaluate(c: &mut Criterion) {
         "fan design, start-up + one period + thermal + energy",
         |b| b.iter(|| black_box(ctx.evaluate_spec(fan))),
     );
+    // One fan design (motor and set-point) with every damper duty of the study: its rows.
+    let fan_drive = study.first(Kind::Fan).unwrap();
+    let first = ctx.space.range(fan_drive).start;
+    let duties = ctx.space.drives()[fan_drive].scenarios();
+    let rows: Vec<DesignSpec> = (first..first + duties)
+        .map(|id| ctx.space.get(id).unwrap())
+        .collect();
+    let set_point = |s: &DesignSpec| match s.params {
+        Params::Fan {
+            set_point_rad_s, ..
+        } => set_point_rad_s,
+        _ => f64::NAN,
+    };
+    assert!(
+        rows.iter()
+            .all(|s| s.motor == rows[0].motor && set_point(s) == set_point(&rows[0])),
+        "the first {duties} fan rows are one design's duties"
+    );
+    g.bench_function(format!("fan design, its {duties} damper duties"), |b| {
+        b.iter(|| {
+            for s in &rows {
+                black_box(ctx.evaluate_spec(*s));
+            }
+        })
+    });
     let hyd = DesignSpec {
         drive: study.first(Kind::Pump).unwrap(),
         motor: idx("emrax-208-hv-lc"),

@@ -11,8 +11,9 @@
 use crate::study::{DriveKind, DriveStudy, Shift};
 
 /// Expected evaluation times of the kinds of work in a row, µs on one core. The defaults are
-/// the per-design figures of `cargo bench --bench sweep` on the 2-core development machine
-/// (traction 98 ms for 16 one-hour missions, fan 2.9 ms, pump 14 µs); only their ratios
+/// the per-design figures of `cargo bench --bench sweep -- evaluate` on the 2-core
+/// development machine on 2026-12-21 (traction 36.2 ms for the default study's 16 one-hour
+/// missions and 5 route phases, a fan row 0.33 ms, a pump row 42 µs); only their ratios
 /// matter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExpectedCost {
@@ -27,9 +28,9 @@ pub struct ExpectedCost {
 impl Default for ExpectedCost {
     fn default() -> Self {
         ExpectedCost {
-            mission_us: 98_000.0 / 16.0,
-            duty_us: 2_900.0,
-            algebraic_us: 14.0,
+            mission_us: 36_200.0 / 21.0,
+            duty_us: 330.0,
+            algebraic_us: 42.0,
         }
     }
 }
@@ -64,7 +65,7 @@ mod tests {
         };
         use crate::study::Kind;
         let (t, f, p) = (cost(Kind::Traction), cost(Kind::Fan), cost(Kind::Pump));
-        assert!(t > 10 * f && f > 100 * p && p >= 1, "{t} {f} {p}");
+        assert!(t > 10 * f && f > 2 * p && p >= 1, "{t} {f} {p}");
         // Traction: one mission's cost per load-case mission and per route phase.
         let DriveKind::Traction(tr) = &study.drives[study.first(Kind::Traction).unwrap()].kind
         else {
