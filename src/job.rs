@@ -274,7 +274,7 @@ pub fn entries(dir: &Path) -> Vec<String> {
 /// ([`FILE_LIST`]), the list itself and `timing.json` (nothing else of the folder).
 fn remove_listed(dir: &Path) -> Result<(), JobError> {
     let mut paths = FileList::read(dir).map_or_else(Vec::new, |l| l.paths(dir));
-    paths.extend([dir.join(FILE_LIST), dir.join("timing.json")]);
+    paths.extend([dir.join(FILE_LIST), dir.join(TIMING_FILE)]);
     for p in paths {
         match std::fs::remove_file(&p) {
             Ok(()) => {}
@@ -389,6 +389,44 @@ pub struct Phases {
     /// Result files, figures and report.
     pub files_plots_report: f64,
 }
+
+/// `timing.json`: the wall time of a run and of its phases (not a result file: it differs
+/// from run to run), as the command line and the Python package write it.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+pub struct Timing {
+    /// Designs of the study.
+    pub designs: usize,
+    /// Designs per second of wall time.
+    pub designs_per_s: f64,
+    /// The phases.
+    pub phases_s: Phases,
+    /// Worker threads.
+    pub threads: usize,
+    /// Wall time of the whole run, s.
+    pub wall_time_s: f64,
+}
+
+impl Timing {
+    /// The timing of `finished`, a run of `wall_time_s` on `threads` workers.
+    pub fn new(finished: &Finished, wall_time_s: f64, threads: usize) -> Timing {
+        let designs = finished.result.designs;
+        Timing {
+            designs,
+            designs_per_s: designs as f64 / wall_time_s.max(1e-9),
+            phases_s: finished.phases,
+            threads,
+            wall_time_s,
+        }
+    }
+
+    /// Writes it to `dir/timing.json`.
+    pub fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        output::write_json(&dir.join(TIMING_FILE), self)
+    }
+}
+
+/// The file [`Timing`] is written to, in a run's folder.
+pub const TIMING_FILE: &str = "timing.json";
 
 /// Everything after the sweep, into `dir`: the sets, the refinement, the bound, every result
 /// file, the figures and the report.

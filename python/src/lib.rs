@@ -13,6 +13,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use motorsizer::catalog::{Catalog, CatalogError};
+use motorsizer::job::simulate::{ArgStyle, SimulateRequest};
 use motorsizer::job::{self, JobError, Mode};
 use motorsizer::study::{Study, StudyError};
 use pyo3::exceptions::{PyException, PyKeyboardInterrupt};
@@ -449,16 +450,9 @@ fn run_into(
             Err(e) => return Err(other_error(e)),
         };
         let wall_s = started.elapsed().as_secs_f64();
-        let designs = f.result.designs;
-        let timing = serde_json::json!({
-            "wall_time_s": wall_s,
-            "designs": designs,
-            "designs_per_s": designs as f64 / wall_s.max(1e-9),
-            "threads": pool.current_num_threads(),
-            "phases_s": f.phases,
-        });
-        motorsizer::output::write_json(&dir.join("timing.json"), &timing).map_err(other_error)?;
-        Ok(designs)
+        let timing = job::Timing::new(&f, wall_s, pool.current_num_threads());
+        timing.write(&dir).map_err(other_error)?;
+        Ok(f.result.designs)
     })
 }
 
@@ -482,8 +476,8 @@ fn simulate_into(
 ) -> PyResult<()> {
     guard(|| {
         let (s, catalog) = study_with(py, study, catalog)?;
-        let args = simulate::Args {
-            origin: study.origin.clone(),
+        // Messages spell the arguments as this function's keywords.
+        let req = SimulateRequest {
             drive,
             motor,
             ratio,
@@ -491,9 +485,10 @@ fn simulate_into(
             seed,
             cycle,
             step_s,
-            out: dir,
+            study_origin: study.origin.clone(),
+            style: ArgStyle::Keywords,
         };
-        py.detach(|| simulate::run(args, &s, &catalog))
+        py.detach(|| motorsizer::job::simulate::run(&s, &catalog, &req, &dir).map(|_| ()))
             .map_err(|e| simulate::py_err(py, e))
     })
 }

@@ -5,10 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use motorsizer::job::{self, Mode};
-use motorsizer::output::{
-    self,
-    summary::{DriveSection, Summary},
-};
+use motorsizer::output::summary::{DriveSection, Summary};
 use motorsizer::paper::Relation;
 use motorsizer::reference::DriveReference;
 
@@ -98,15 +95,9 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
     }
     let wall_s = started.elapsed().as_secs_f64();
     let designs = f.result.designs;
-    let timing = serde_json::json!({
-        "wall_time_s": wall_s,
-        "designs": designs,
-        "designs_per_s": designs as f64 / wall_s.max(1e-9),
-        "threads": pool.current_num_threads(),
-        "phases_s": f.phases,
-    });
-    let timing_path = dir.join("timing.json");
-    output::write_json(&timing_path, &timing).map_err(Failure::other)?;
+    let timing = job::Timing::new(&f, wall_s, pool.current_num_threads());
+    timing.write(&dir).map_err(Failure::other)?;
+    let timing_path = dir.join(job::TIMING_FILE);
     print_summary(&f.summary);
     println!(
         "\n{designs} designs in {wall_s:.1} s ({:.0} designs/s on {} threads)",

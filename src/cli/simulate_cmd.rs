@@ -41,8 +41,9 @@ pub struct SimulateArgs {
     /// and DC energies, the steps taken and the design's checks on it.
     #[arg(long)]
     pub cycle: Option<PathBuf>,
-    /// Fixed RK4 step, s (default: adaptive Dormand-Prince, checked against a 1 ms RK4
-    /// reference).
+    /// Fixed RK4 step, s (default: a traction drive's exact propagator with ROS34PW2 where the
+    /// loop is not linear, a fan's adaptive integrator; both checked against a 1 ms RK4
+    /// reference in the tests).
     #[arg(long, allow_negative_numbers = true)]
     pub step_s: Option<f64>,
     /// Output folder for trace.csv and summary.json.

@@ -600,14 +600,7 @@ fn traction_plots(
     motor: &Motor,
 ) -> Result<Vec<PathBuf>, SimulateJobError> {
     let rows = run.trace.as_deref().unwrap_or(&[]);
-    let mut tt = plots::TractionTrace::default();
-    for r in rows {
-        tt.time_s.push(r.time_s);
-        tt.grade_pct.push(r.grade_pct);
-        tt.speed_ref_kmh.push(r.speed_ref_kmh);
-        tt.speed_kmh.push(r.speed_kmh);
-        tt.torque_nm.push(r.torque_nm);
-    }
+    let tt = plots::TractionTrace::from_rows(rows, String::new());
     let (f3, f4) = plots::figures::fig3_4(&tt, Some(motor))?;
     let env = plots::figures::operating_points(
         "envelope-traction",

@@ -15,7 +15,6 @@ use crate::plots::figures::{self, Figure};
 use crate::plots::{EnvelopePoints, ObjectiveAxis, TractionTrace, pareto_figure};
 use crate::report::{self, CheckRow, ChosenSet, DriveChecks, FigurePair, PaperRow, Report, Table};
 use crate::run::{JudgedDesign, RunResult};
-use crate::sim::TractionTraceRow;
 use crate::study::{DriveKind, Objective, Study};
 use crate::sweep::Outcome;
 use crate::sweep::evaluate::Context;
@@ -29,21 +28,6 @@ fn render(e: impl std::fmt::Display) -> OutputError {
         path: "plots".into(),
         message: e.to_string(),
     }
-}
-
-fn traction_trace(rows: &[TractionTraceRow], mission: String) -> TractionTrace {
-    let mut t = TractionTrace {
-        mission,
-        ..TractionTrace::default()
-    };
-    for r in rows {
-        t.time_s.push(r.time_s);
-        t.grade_pct.push(r.grade_pct);
-        t.speed_ref_kmh.push(r.speed_ref_kmh);
-        t.speed_kmh.push(r.speed_kmh);
-        t.torque_nm.push(r.torque_nm);
-    }
-    t
 }
 
 /// Names figure `f` after its drive: the title says which drive, and the id (the plot's
@@ -134,8 +118,8 @@ fn traction_figures(
         figures::fig2(v, &gearbox, motor, &grades, t.demand_accel_m_s2, top).map_err(render)?,
     ];
     if let Some(rows) = judged.and_then(|j| j.judged.traction_trace.as_deref()) {
-        let (f3, f4) =
-            figures::fig3_4(&traction_trace(rows, mission_name(t)), motor).map_err(render)?;
+        let (f3, f4) = figures::fig3_4(&TractionTrace::from_rows(rows, mission_name(t)), motor)
+            .map_err(render)?;
         out.extend([f3, f4]);
     }
     Ok(out)

@@ -26,6 +26,22 @@ pub struct TractionTrace {
 }
 
 impl TractionTrace {
+    /// The columns of a simulated trace, `mission` its name for the subtitles.
+    pub fn from_rows(rows: &[crate::sim::TractionTraceRow], mission: String) -> TractionTrace {
+        let mut t = TractionTrace {
+            mission,
+            ..TractionTrace::default()
+        };
+        for r in rows {
+            t.time_s.push(r.time_s);
+            t.grade_pct.push(r.grade_pct);
+            t.speed_ref_kmh.push(r.speed_ref_kmh);
+            t.speed_kmh.push(r.speed_kmh);
+            t.torque_nm.push(r.torque_nm);
+        }
+        t
+    }
+
     /// The mission's name for a subtitle.
     pub fn mission_name(&self) -> &str {
         if self.mission.is_empty() {
