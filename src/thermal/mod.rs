@@ -14,8 +14,9 @@
 //! P_cu = k_cu,20·(1 + α·(T_s + θ_w − 20 °C))·T² is *affine in θ_w*, so the temperature
 //! coupling is part of the state matrix of each segment, A = C⁻¹·(−G + diag(k_cu,20·α·T², 0)),
 //! and needs no fixed-point iteration: it is exact. On a segment of constant torque and speed
-//! the system ẋ = A·x + b is integrated exactly (zero-order hold) by the matrix exponential of
-//! the augmented matrix `[[A, b], [0, 0]]·h`, whose top-right column is ∫₀ʰ e^{Aτ} dτ·b.
+//! the system ẋ = A·x + b is integrated exactly (zero-order hold): x(h) = e^{Ah}·x(0) +
+//! ∫₀ʰ e^{Aτ} dτ·b, in closed form from A's two real eigenvalues (`zoh`). Adjacent segments of
+//! equal load are one segment when no trace is kept.
 //!
 //! *Assumptions.* Two lumped nodes; constant conductances and capacities; sink at constant
 //! temperature (infinite coolant flow); losses as in [`crate::losses::LossModel`].
@@ -29,11 +30,13 @@
 
 mod consistency;
 pub mod overload;
+mod zoh;
 
 pub use consistency::{PeakConsistency, peak_consistency};
 
 use crate::valid;
-use nalgebra::{Matrix2, Matrix3, Vector2};
+use nalgebra::{Matrix2, Vector2};
+use zoh::Segment;
 
 use crate::catalog::{Cooling, Motor};
 use crate::losses::{CalibrationSettings, LossError, LossModel};
@@ -449,9 +452,8 @@ impl ThermalModel {
         valid::finite("torque_nm", torque_nm)?;
         valid::finite("speed_rad_s", speed_rad_s)?;
         valid::non_negative("t_s", t_s)?;
-        let (a, b) = self.system(torque_nm, speed_rad_s);
-        let (phi, gam) = zoh(&a, &b, t_s);
-        Ok(self.temps(&(phi * self.rise(&start) + gam)))
+        let seg = self.segment(torque_nm, speed_rad_s);
+        Ok(self.temps(&seg.state(&self.rise(&start), t_s)))
     }
 
     /// Runs `segments` once from `start`. `samples_per_segment` interior samples per segment go
@@ -466,6 +468,59 @@ impl ThermalModel {
         check_segments(segments)?;
         valid::finite("start winding_c", start.winding_c)?;
         valid::finite("start housing_c", start.housing_c)?;
+        let steps = self.steps(segments, !keep_trace);
+        self.run_steps(&steps, start, keep_trace, samples_per_segment)
+    }
+
+    /// The transitions of `segments` (those of positive length), each computed once; with
+    /// `merge`, adjacent segments of equal load are one (exact: the input is the same).
+    fn steps(&self, segments: &[LoadSegment], merge: bool) -> Vec<Step> {
+        let mut steps: Vec<Step> = Vec::with_capacity(segments.len());
+        let mut pending: Option<LoadSegment> = None;
+        for seg in segments.iter().filter(|s| s.duration_s > 0.0) {
+            match pending.as_mut() {
+                Some(p)
+                    if merge
+                        && p.torque_nm.to_bits() == seg.torque_nm.to_bits()
+                        && p.speed_rad_s.to_bits() == seg.speed_rad_s.to_bits() =>
+                {
+                    p.duration_s += seg.duration_s;
+                }
+                _ => {
+                    if let Some(p) = pending.replace(*seg) {
+                        steps.push(self.step(&p));
+                    }
+                }
+            }
+        }
+        steps.extend(pending.map(|p| self.step(&p)));
+        steps
+    }
+
+    fn step(&self, seg: &LoadSegment) -> Step {
+        let system = self.segment(seg.torque_nm, seg.speed_rad_s);
+        let (phi, gam) = system.transition(seg.duration_s);
+        Step {
+            system,
+            h: seg.duration_s,
+            phi,
+            gam,
+        }
+    }
+
+    fn segment(&self, torque_nm: f64, speed_rad_s: f64) -> Segment {
+        let (a, b) = self.system(torque_nm, speed_rad_s);
+        Segment::new(a, b)
+    }
+
+    /// Runs `steps` once from `start` (as [`Self::simulate`]).
+    fn run_steps(
+        &self,
+        steps: &[Step],
+        start: NodeTemps,
+        keep_trace: bool,
+        samples_per_segment: usize,
+    ) -> Result<Trace, ThermalError> {
         let mut x = self.rise(&start);
         let mut time = 0.0;
         let mut peak = (x[0], 0.0);
@@ -480,25 +535,20 @@ impl ThermalModel {
         if keep_trace {
             push(&mut samples, 0.0, &x);
         }
-        for seg in segments {
-            let h = seg.duration_s;
-            if h <= 0.0 {
-                continue;
-            }
-            let (a, b) = self.system(seg.torque_nm, seg.speed_rad_s);
+        for st in steps {
+            let h = st.h;
             if keep_trace {
                 for k in 1..=samples_per_segment {
                     let t = h * k as f64 / (samples_per_segment + 1) as f64;
-                    let (phi, gam) = zoh(&a, &b, t);
-                    push(&mut samples, time + t, &(phi * x + gam));
+                    push(&mut samples, time + t, &st.system.state(&x, t));
                 }
             }
-            let (t_pk, w_pk) = segment_peak(&a, &b, &x, h)?;
+            let x_end = st.phi * x + st.gam;
+            let (t_pk, w_pk) = segment_peak(&st.system, &x, &x_end, h)?;
             if w_pk > peak.0 {
                 peak = (w_pk, time + t_pk);
             }
-            let (phi, gam) = zoh(&a, &b, h);
-            x = phi * x + gam;
+            x = x_end;
             time += h;
             if x[0] > peak.0 {
                 peak = (x[0], time);
@@ -528,7 +578,8 @@ impl ThermalModel {
         samples_per_segment: usize,
     ) -> Result<Periodic, ThermalError> {
         check_segments(segments)?;
-        let (phi, gam) = self.cycle_map(segments);
+        let steps = self.steps(segments, !keep_trace);
+        let (phi, gam) = cycle_map(&steps);
         let rho = spectral_radius(&phi);
         if rho >= 1.0 {
             return Ok(Periodic::Runaway {
@@ -542,24 +593,12 @@ impl ThermalModel {
                 "singular periodic-state system".into(),
             )))?;
         let start = self.temps(&x0);
-        let cycle = self.simulate(segments, start, keep_trace, samples_per_segment)?;
+        let cycle = self.run_steps(&steps, start, keep_trace, samples_per_segment)?;
         Ok(Periodic::Settled(PeriodicState {
             start,
             cycle,
             spectral_radius: rho,
         }))
-    }
-
-    fn cycle_map(&self, segments: &[LoadSegment]) -> (Matrix2<f64>, Vector2<f64>) {
-        let mut phi_c = Matrix2::identity();
-        let mut gam_c = Vector2::zeros();
-        for seg in segments.iter().filter(|s| s.duration_s > 0.0) {
-            let (a, b) = self.system(seg.torque_nm, seg.speed_rad_s);
-            let (phi, gam) = zoh(&a, &b, seg.duration_s);
-            phi_c = phi * phi_c;
-            gam_c = phi * gam_c + gam;
-        }
-        (phi_c, gam_c)
     }
 
     /// The periodic state by brute force: repeat the cycle from `start` until no node's
@@ -593,7 +632,7 @@ impl ThermalModel {
             }
         }
         let last = self.simulate(segments, s, false, 0)?;
-        let rho = spectral_radius(&self.cycle_map(segments).0);
+        let rho = spectral_radius(&cycle_map(&self.steps(segments, true)).0);
         let estimated_error_k = if rho < 1.0 {
             last_change_k * rho / (1.0 - rho)
         } else {
@@ -656,25 +695,23 @@ fn check_segments(segments: &[LoadSegment]) -> Result<(), ThermalError> {
     }
 }
 
-/// Exact zero-order-hold transition over `h`: (Φ, Γ) = (e^{Ah}, ∫₀ʰ e^{Aτ}dτ·b), from the
-/// exponential of the augmented matrix [[A, b], [0, 0]]·h.
-fn zoh(a: &Matrix2<f64>, b: &Vector2<f64>, h: f64) -> (Matrix2<f64>, Vector2<f64>) {
-    let m = Matrix3::new(
-        a[(0, 0)] * h,
-        a[(0, 1)] * h,
-        b[0] * h,
-        a[(1, 0)] * h,
-        a[(1, 1)] * h,
-        b[1] * h,
-        0.0,
-        0.0,
-        0.0,
-    );
-    let e = m.exp();
-    (
-        Matrix2::new(e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]),
-        Vector2::new(e[(0, 2)], e[(1, 2)]),
-    )
+/// One segment's transition, computed once for the cycle map and the run.
+struct Step {
+    system: Segment,
+    h: f64,
+    phi: Matrix2<f64>,
+    gam: Vector2<f64>,
+}
+
+/// The cycle's affine map x ↦ Φ·x + Γ, the composition of `steps`.
+fn cycle_map(steps: &[Step]) -> (Matrix2<f64>, Vector2<f64>) {
+    let mut phi_c = Matrix2::identity();
+    let mut gam_c = Vector2::zeros();
+    for st in steps {
+        phi_c = st.phi * phi_c;
+        gam_c = st.phi * gam_c + st.gam;
+    }
+    (phi_c, gam_c)
 }
 
 /// Largest |λ| of a 2×2 matrix.
@@ -696,21 +733,13 @@ fn spectral_radius(m: &Matrix2<f64>) -> f64 {
 /// symmetric matrix), so its derivative has at most one zero; an interior maximum exists iff
 /// the derivative is > 0 at the start and < 0 at the end, and is then found by Brent's method.
 fn segment_peak(
-    a: &Matrix2<f64>,
-    b: &Vector2<f64>,
+    system: &Segment,
     x0: &Vector2<f64>,
+    x_end: &Vector2<f64>,
     h: f64,
 ) -> Result<(f64, f64), ThermalError> {
-    let state = |t: f64| {
-        let (phi, gam) = zoh(a, b, t);
-        phi * x0 + gam
-    };
-    let slope = |t: f64| {
-        let x = state(t);
-        (a * x + b)[0]
-    };
-    let (d0, d1) = (slope(0.0), slope(h));
-    let x_end = state(h);
+    let slope = |t: f64| system.slope(&system.state(x0, t))[0];
+    let (d0, d1) = (system.slope(x0)[0], system.slope(x_end)[0]);
     let mut best = if x0[0] >= x_end[0] {
         (0.0, x0[0])
     } else {
@@ -718,7 +747,7 @@ fn segment_peak(
     };
     if d0 > 0.0 && d1 < 0.0 {
         let t = scalar::find_root(&slope, 0.0, h, 1e-12)?;
-        let w = state(t)[0];
+        let w = system.state(x0, t)[0];
         if w > best.1 {
             best = (t, w);
         }
@@ -759,8 +788,7 @@ mod tests {
     #[test]
     fn zoh_of_zero_time_is_identity() {
         let m = model();
-        let (a, b) = m.system(100.0, 300.0);
-        let (phi, gam) = zoh(&a, &b, 0.0);
+        let (phi, gam) = m.segment(100.0, 300.0).transition(0.0);
         assert!((phi - Matrix2::identity()).norm() < 1e-15 && gam.norm() < 1e-15);
     }
 
@@ -768,9 +796,9 @@ mod tests {
     fn zoh_composes() {
         // Φ(2h) = Φ(h)², Γ(2h) = Φ(h)Γ(h) + Γ(h).
         let m = model();
-        let (a, b) = m.system(150.0, 300.0);
-        let (p1, g1) = zoh(&a, &b, 37.0);
-        let (p2, g2) = zoh(&a, &b, 74.0);
+        let s = m.segment(150.0, 300.0);
+        let (p1, g1) = s.transition(37.0);
+        let (p2, g2) = s.transition(74.0);
         assert!((p2 - p1 * p1).norm() < 1e-13);
         assert!((g2 - (p1 * g1 + g1)).norm() < 1e-10 * g2.norm());
     }
@@ -795,6 +823,33 @@ mod tests {
         assert!(run.peak_time_s > 0.0 && run.peak_time_s < 2000.0);
         assert!(run.peak_winding_c >= sampled - 1e-12 && run.peak_winding_c - sampled < 0.05);
         assert!(run.peak_winding_c > 60.0 && run.peak_winding_c > run.end.winding_c);
+    }
+
+    #[test]
+    fn equal_adjacent_segments_are_one() {
+        // A cycle binned into 5 s windows of the same load is the cycle of its merged
+        // segments; a trace keeps every segment's samples.
+        let m = model();
+        let split: Vec<_> = (0..40)
+            .map(|_| LoadSegment::new(5.0, 120.0, 300.0))
+            .chain((0..10).map(|_| LoadSegment::new(5.0, 20.0, 100.0)))
+            .collect();
+        let whole = [
+            LoadSegment::new(200.0, 120.0, 300.0),
+            LoadSegment::new(50.0, 20.0, 100.0),
+        ];
+        let (c1, c2) = (
+            m.check_cycle(&split).unwrap(),
+            m.check_cycle(&whole).unwrap(),
+        );
+        assert!(
+            (c1.peak_winding_c - c2.peak_winding_c).abs() < 1e-9,
+            "{c1:?} {c2:?}"
+        );
+        let trace = m.simulate(&split, m.cold(), true, 0).unwrap();
+        assert_eq!(trace.samples.len(), 51);
+        let once = m.simulate(&whole, m.cold(), false, 0).unwrap();
+        assert!((trace.end.winding_c - once.end.winding_c).abs() < 1e-9);
     }
 
     #[test]
