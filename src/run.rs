@@ -74,10 +74,10 @@ pub struct JudgedDesign {
 }
 
 /// Runs `study` against `catalog`; every design's outcome goes to `sink` in design order.
-pub fn run<E: From<SizingError>>(
+pub fn run<E: From<SizingError> + Send>(
     study: &Study,
     catalog: &Catalog,
-    sink: &mut dyn FnMut(&Outcome) -> Result<(), E>,
+    sink: &mut (dyn FnMut(&Outcome) -> Result<(), E> + Send),
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<RunResult, E> {
     let ctx = Context::new(study, catalog)?;

@@ -265,11 +265,11 @@ impl SweepResult {
 /// Evaluates the designs `ids` of the context's space in parallel, hands every outcome to
 /// `sink` in design order, and adds it to `result` (which may already hold the outcomes of
 /// earlier designs, e.g. read back from an interrupted run).
-pub fn run_sweep<E>(
+pub fn run_sweep<E: Send>(
     ctx: &Context<'_>,
     ids: std::ops::Range<usize>,
     mut result: SweepResult,
-    sink: &mut dyn FnMut(&Outcome) -> Result<(), E>,
+    sink: &mut (dyn FnMut(&Outcome) -> Result<(), E> + Send),
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<SweepResult, E> {
     run_blocks(

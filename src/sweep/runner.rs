@@ -37,27 +37,30 @@ impl Progress {
 /// Evaluates `eval(i)` for `i` in `start..total`, `block_size` at a time in parallel, and
 /// calls `sink(i, result)` in increasing `i`. `on_progress` is called (from worker threads)
 /// after each evaluation, with the work weighted by `cost(i)`. Stops at the first sink error.
+///
+/// The sink of one block runs beside the evaluation of the next (`rayon::join`): a worker
+/// that writes rows is not a worker that waits, and the other workers steal the block's
+/// designs meanwhile. At most two blocks are held at a time.
 pub fn run_blocks<T, E>(
     start: usize,
     total: usize,
     block_size: usize,
     eval: &(dyn Fn(usize) -> T + Sync),
     cost: &(dyn Fn(usize) -> u64 + Sync),
-    sink: &mut dyn FnMut(usize, T) -> Result<(), E>,
+    sink: &mut (dyn FnMut(usize, T) -> Result<(), E> + Send),
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(), E>
 where
     T: Send,
+    E: Send,
 {
     let block_size = block_size.max(1);
     let done = AtomicUsize::new(start);
     let work_total: u64 = (0..total).map(cost).sum();
     let at_start = (start, (0..start.min(total)).map(cost).sum());
     let work = AtomicU64::new(at_start.1);
-    let mut lo = start;
-    while lo < total {
-        let hi = (lo + block_size).min(total);
-        let results: Vec<T> = (lo..hi)
+    let evaluate = |lo: usize, hi: usize| -> Vec<T> {
+        (lo..hi)
             .into_par_iter()
             .map(|i| {
                 let r = eval(i);
@@ -72,10 +75,22 @@ where
                 });
                 r
             })
-            .collect();
-        for (k, r) in results.into_iter().enumerate() {
-            sink(lo + k, r)?;
-        }
+            .collect()
+    };
+    // The block evaluated last, waiting for the sink: (its first design, its results).
+    let mut pending: (usize, Vec<T>) = (start, Vec::new());
+    let mut lo = start;
+    while lo < total || !pending.1.is_empty() {
+        let hi = (lo + block_size).min(total);
+        let (first, block) = std::mem::take(&mut pending);
+        let (sunk, next) = rayon::join(
+            || {
+                (block.into_iter().enumerate()).try_for_each(|(k, r)| sink(first + k, r))
+            },
+            || evaluate(lo, hi),
+        );
+        sunk?;
+        pending = (lo, next);
         lo = hi;
     }
     Ok(())
