@@ -84,18 +84,24 @@ fn refine_one(ctx: &Context<'_>, grid: &Outcome) -> Refined {
     // Infeasible trials cost more than any feasible one nearby, continuously in the ratio's
     // distance from the grid optimum, so Brent moves back towards feasibility.
     let penalty = grid.metrics.energy_battery_kwh.abs() * 10.0 + 1.0;
+    // Brent's answer is one of its trials: its outcome is kept, not evaluated again.
+    let trials = std::cell::RefCell::new(Vec::<(f64, Outcome)>::new());
     let objective = |ratio: f64| {
         let o = eval(ratio);
-        if o.feasible() {
+        let value = if o.feasible() {
             o.metrics.energy_battery_kwh
         } else {
             penalty + (ratio - grid_ratio).abs()
-        }
+        };
+        trials.borrow_mut().push((ratio, o));
+        value
     };
     let Ok(ratio) = minimize(&objective, lo, hi, RATIO_TOLERANCE) else {
         return keep(Some((lo, hi)));
     };
-    let candidate = eval(ratio);
+    let candidate = (trials.into_inner().into_iter().rev())
+        .find(|(r, _)| r.to_bits() == ratio.to_bits())
+        .map_or_else(|| eval(ratio), |(_, o)| o);
     if candidate.feasible()
         && candidate.metrics.energy_battery_kwh <= grid.metrics.energy_battery_kwh
     {

@@ -128,6 +128,14 @@ fn judge_members(ctx: &Context<'_>, sets: &SetFront, sweep: &SweepResult) -> Vec
         .collect()
 }
 
+/// Every traction drive's motors refined.
+fn refine_all(ctx: &Context<'_>, sweep: &SweepResult) -> Vec<refine::Refined> {
+    (sweep.drives.iter().enumerate())
+        .filter(|(d, _)| matches!(ctx.study.drives[*d].kind, DriveKind::Traction(_)))
+        .flat_map(|(_, r)| refine::refine_traction(ctx, &r.best_per_motor))
+        .collect()
+}
+
 /// Everything after the sweep: the reference calculation, the drive sets, the refinement and
 /// the lower bound, from the sweep's counts and fronts. A sweep assembled from shards or from
 /// an interrupted run's `designs.csv` gives the same result as one run in a single go.
@@ -140,15 +148,25 @@ pub fn finish(ctx: &Context<'_>, sweep_result: SweepResult) -> Result<RunResult,
         .map(|d| d.front.iter().map(|(p, _)| p.clone()).collect())
         .collect();
     let sets = set_front(&fronts);
-    let refined = (sweep_result.drives.iter().enumerate())
-        .filter(|(d, _)| matches!(study.drives[*d].kind, DriveKind::Traction(_)))
-        .flat_map(|(_, r)| refine::refine_traction(ctx, &r.best_per_motor))
-        .collect();
-    let bound = bound::lower_bound(study, catalog).map_err(|e| e.to_string());
-    let chosen_judged = judge_members(ctx, &sets, &sweep_result);
+    // The refinement, the bound and the figures' designs are independent: one runs beside
+    // the others, so a worker idle in one (a motor's serial Brent steps) takes from another.
+    let (refined, (bound, (chosen_judged, reference_designs))) = rayon::join(
+        || refine_all(ctx, &sweep_result),
+        || {
+            rayon::join(
+                || bound::lower_bound(study, catalog).map_err(|e| e.to_string()),
+                || {
+                    rayon::join(
+                        || judge_members(ctx, &sets, &sweep_result),
+                        || reference_designs(ctx),
+                    )
+                },
+            )
+        },
+    );
     Ok(RunResult {
         references,
-        reference_designs: reference_designs(ctx),
+        reference_designs,
         chosen_judged,
         designs: ctx.space.len(),
         sweep: sweep_result,
