@@ -347,10 +347,23 @@ impl TractionSystem {
     /// The outputs with the envelope's torque at the present speed taken as `lim`, N·m.
     #[inline(always)]
     fn outputs_at(&self, t_s: f64, x: &[f64; 3], u: &RoadPoint, lim: f64) -> TractionOutputs {
+        self.outputs_on(t_s, x, u, lim, RoadAngle::from_grade_pct(u.grade_pct))
+    }
+
+    /// [`TractionSystem::outputs_at`] with the road's angle under `u` given (the exact
+    /// propagator has it from its grade term).
+    #[inline(always)]
+    fn outputs_on(
+        &self,
+        t_s: f64,
+        x: &[f64; 3],
+        u: &RoadPoint,
+        lim: f64,
+        angle: RoadAngle,
+    ) -> TractionOutputs {
         let (v, torque, z) = (x[0], x[1], x[2]);
         let e = u.speed_m_s - v;
         let w = v * self.shaft_per_speed;
-        let angle = RoadAngle::from_grade_pct(u.grade_pct);
         // Regeneration: the envelope or the driven axle's adhesion, whichever is lower.
         let lim_r = lim.min(self.regen_cap_nm * angle.cos);
         let g = self.controller.gains;
@@ -969,13 +982,25 @@ impl TractionTally {
     /// Take in one accepted step.
     #[inline]
     fn on_step(&mut self, system: &TractionSystem, s: &StepSample<3, RoadPoint>) {
+        let om = system.outputs(s.tm_s, &s.xm, &s.um);
+        let o1 = system.outputs(s.t1_s, &s.x1, &s.u1);
+        self.on_step_with(system, s, (om, o1));
+    }
+
+    /// Take in one accepted step whose midpoint and end outputs `om`, `o1` are known (in the
+    /// present mode).
+    #[inline]
+    fn on_step_with(
+        &mut self,
+        system: &TractionSystem,
+        s: &StepSample<3, RoadPoint>,
+        (om, o1): (TractionOutputs, TractionOutputs),
+    ) {
         let mode = system.mode.get();
         let o0 = match self.prev.take() {
             Some((u, m, o)) if u == s.u0 && m == mode => o,
             _ => system.outputs(s.t0_s, &s.x0, &s.u0),
         };
-        let om = system.outputs(s.tm_s, &s.xm, &s.um);
-        let o1 = system.outputs(s.t1_s, &s.x1, &s.u1);
         if s.tm_s >= self.from_s {
             self.add_window_step(s.t1_s - s.t0_s, &o0, &om, &o1);
         }

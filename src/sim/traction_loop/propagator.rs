@@ -24,20 +24,31 @@
 //! states). e^{M·h} is tabulated once per mode and reference for h = d·16^j·2⁻²⁰ s (each
 //! hexadecimal digit d of each level j) by one exponential (nalgebra's Padé) and products;
 //! a step of any length is a product of at most one tabulated map per level plus a short
-//! Taylor series (Horner) for the part below 2⁻²⁰ s.
+//! Taylor series (Horner) for the part below 2⁻²⁰ s. The steps of the ladder below and their
+//! halves are held whole, so a step of the ladder (its midpoint and its end) is two
+//! matrix–vector products; only a piece's last step, of whatever length is left, is the
+//! product of the digits' maps (its midpoint's and end's chains side by side, so they
+//! overlap). Only the first three rows of a map are stored and multiplied: its last three,
+//! the grade polynomial's, are the exact shift of a quadratic; the Taylor series uses M's
+//! nine nonzero entries.
 //!
 //! *Steps.* The propagation is exact for any step, so steps only set where the statistics
 //! (Simpson's rule in [`Accumulators`](crate::sim::Accumulators)) and the trace sample the
-//! solution: 1/64 s after a breakpoint, growing fourfold per step to 4 s (the last step of a
-//! piece up to 1.5 times longer). A breakpoint kinks or steps the road load, and the loop
-//! smooths it (the speed integrates it, the lag filters the torque), so Simpson's rule on
-//! these steps keeps the statistics of the test missions within 1.3e-4 of the 1 ms
-//! reference (`tests/sim_propagator.rs`). The trace, from which the DC energy and the
+//! solution: a ladder of steps 1/64, 1/16, 1/4, 1 and 4 s (growing fourfold to 4 s; the last
+//! step of a piece up to 1.5 times longer than its rung). A piece starts on the ladder's
+//! first rung after a fallback (the end of a speed ramp, a limit) or where the input jumps
+//! (a held grade's step), and on the 1 s rung at a breakpoint where the road load only
+//! kinks (a Table 2 grade ramp's start or end, propagated exactly up to it): the loop
+//! smooths a kink (the speed integrates it, the lag filters the torque), so Simpson's rule on
+//! these steps keeps the statistics of the test missions within 1.1e-4 of the 1 ms
+//! reference (`tests/sim_propagator.rs`; 0.1 % allowed). The trace, from which the DC energy and the
 //! winding temperature are computed, needs the short first step where a cycle's speed ramp
 //! ends (the torque falls within some 30 ms): 1/4 s first steps there gave +0.28 % DC
 //! energy (docs/performance.md). The
 //! peak torque and the largest speed error between two samples are located on the exact
-//! solution (a root of their derivative by regula falsi) when they could be the run's.
+//! solution (a root of their derivative by safeguarded Newton, from the vertex of the
+//! slope's linear interpolant) in each half of a step whose slope turns there, when the
+//! half's end tangents allow a value above the run's so far.
 //!
 //! *Events and fallback.* A step is kept only if its midpoint and end are still in the mode
 //! (with a relative margin [`EDGE`]) and the drag error is below [`DRAG_TOL_N`]; otherwise
@@ -53,7 +64,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::speed_limit::Mode;
-use super::{Run, TractionRunOptions, TractionSystem};
+use super::{Run, TractionOutputs, TractionRunOptions, TractionSystem};
 use crate::sim::SimError;
 use crate::sim::engine::{IntegrationStats, LoadCycle, RunSpan, StepSample, integrate};
 use crate::sim::integrator::Ros34Pw2;
@@ -71,11 +82,28 @@ const LEVELS: usize = 6;
 /// The first step after a breakpoint or a fallback, s: short enough for the trace to follow
 /// the torque's fall at the end of a speed ramp (some 30 ms; docs/performance.md).
 const FIRST_STEP_S: f64 = 1.0 / 64.0;
-/// Each further step is GROWTH times longer, up to MAX_STEP_S (all dyadic: the tables' own
-/// steps).
+/// Each further step is GROWTH times longer, up to the longest, FIRST_STEP_S·GROWTH^(RUNGS − 1)
+/// = 4 s (all dyadic: the tables' own steps); the last step of a piece is at most 1.5 times
+/// longer than its rung.
 const GROWTH: f64 = 4.0;
-/// The longest step but the last of a piece (which is at most 1.5 times longer), s.
-const MAX_STEP_S: f64 = 4.0;
+/// The number of step lengths of the ladder 1/64, 1/16, 1/4, 1, 4 s ([`FIRST_STEP_S`],
+/// [`GROWTH`]), whose half-step maps each table holds whole.
+const RUNGS: usize = 5;
+/// The ladder's rung of the first step at a breakpoint where the input only kinks (a
+/// linear grade's change of slope) and the loop was propagated exactly up to it: 1 s. The
+/// torque follows a kink smoothly (its slope changes by at most what the grade's rate
+/// allows), so no shorter sample is needed there: on the test missions the figures stay
+/// within 1.1e-4 of the 1 ms reference (docs/performance.md). After a fallback (the end of a
+/// speed ramp, a limit) and where the input jumps the ladder starts at [`FIRST_STEP_S`].
+const KINK_RUNG: usize = 3;
+/// The ladder's step lengths, s: [`FIRST_STEP_S`]·[`GROWTH`]^k.
+const LADDER_S: [f64; RUNGS] = [
+    FIRST_STEP_S,
+    FIRST_STEP_S * GROWTH,
+    FIRST_STEP_S * GROWTH * GROWTH,
+    FIRST_STEP_S * GROWTH * GROWTH * GROWTH,
+    FIRST_STEP_S * GROWTH * GROWTH * GROWTH * GROWTH,
+];
 /// The integrator's stretch when the loop is not in an interior mode, s.
 pub(super) const FALLBACK_S: f64 = 0.5;
 /// Largest error of the linearised drag c_a·(v − V)², N.
@@ -89,14 +117,65 @@ const MAX_TABLES: usize = 16;
 struct Maps {
     motoring: bool,
     v_ref: f64,
-    /// The matrix M.
-    m: M6,
+    /// The entries of M's first three rows but its 1s ([`Maps::m_times`]).
+    rows: Rows,
     /// e^{M·d·BASE_S·16^j} at [j][d − 1].
-    e: [[M6; 15]; LEVELS],
+    e: [[Flow; 15]; LEVELS],
+    /// e^{M·h/2} and e^{M·h} for the ladder's steps h = FIRST_STEP_S·GROWTH^k at [k]: a
+    /// step of the ladder (its midpoint and its end) is two matrix–vector products.
+    halves: [Flow; RUNGS],
+    fulls: [Flow; RUNGS],
     /// Terms of the Taylor series of e^{M·r}, r < BASE_S, for 1e-17 (relative).
     terms: u32,
     /// The drag coefficient c_a = ½ρAc_d, N per (m/s)².
     c_a: f64,
+}
+
+/// The entries of M's first three rows but its 1s: M·y is
+/// [m00·y0 + m01·y1 + y3, m10·y0 + m11·y1 + m12·y2, m20·y0, y4, y5, 0].
+#[derive(Clone, Copy)]
+struct Rows {
+    m00: f64,
+    m01: f64,
+    m10: f64,
+    m11: f64,
+    m12: f64,
+    m20: f64,
+}
+
+/// e^{M·s} of one length s by its first three rows (the loop's states): its last three, the
+/// grade polynomial's, are the exact shift of a quadratic (M's generator is nilpotent there).
+#[derive(Clone, Copy)]
+struct Flow {
+    top: SMatrix<f64, 3, 6>,
+    s: f64,
+    half_s2: f64,
+}
+
+impl Flow {
+    /// The flow of length `s` whose map is `e` = e^{M·s}.
+    fn of(e: &M6, s: f64) -> Flow {
+        Flow {
+            top: e.fixed_rows::<3>(0).into_owned(),
+            s,
+            half_s2: 0.5 * s * s,
+        }
+    }
+
+    /// e^{M·s}·y.
+    #[inline(always)]
+    fn apply(&self, y: &V6) -> V6 {
+        let t = self.top * y;
+        let s = self.s;
+        V6::new(
+            t[0],
+            t[1],
+            t[2],
+            y[3] + s * y[4] + self.half_s2 * y[5],
+            y[4] + s * y[5],
+            y[5],
+        )
+    }
 }
 
 impl Maps {
@@ -106,53 +185,157 @@ impl Maps {
         let flat = RoadAngle::from_grade_pct(0.0);
         let c_a = 0.5 * system.road.speed_slope(1.0, flat, 0.0);
         let k = system.force.slope(if motoring { 1.0 } else { -1.0 });
+        let rows = Rows {
+            m00: -system.road.speed_slope(v_ref, flat, 0.0) * system.inv_m_eq,
+            m01: g.kp * k * system.inv_m_eq,
+            m10: -system.inv_tau,
+            m11: -system.inv_tau,
+            m12: system.inv_tau,
+            m20: -g.ki / g.kp,
+        };
         let mut m = M6::zeros();
-        m[(0, 0)] = -system.road.speed_slope(v_ref, flat, 0.0) * system.inv_m_eq;
-        m[(0, 1)] = g.kp * k * system.inv_m_eq;
+        m[(0, 0)] = rows.m00;
+        m[(0, 1)] = rows.m01;
         m[(0, 3)] = 1.0;
-        m[(1, 0)] = -system.inv_tau;
-        m[(1, 1)] = -system.inv_tau;
-        m[(1, 2)] = system.inv_tau;
-        m[(2, 0)] = -g.ki / g.kp;
+        m[(1, 0)] = rows.m10;
+        m[(1, 1)] = rows.m11;
+        m[(1, 2)] = rows.m12;
+        m[(2, 0)] = rows.m20;
         m[(3, 4)] = 1.0;
         m[(4, 5)] = 1.0;
+        let e = digit_maps(&m);
         Maps {
             motoring,
             v_ref,
-            m,
-            e: digit_maps(&m),
+            rows,
+            halves: std::array::from_fn(|k| digit_product(&e, 0.5 * LADDER_S[k])),
+            fulls: std::array::from_fn(|k| digit_product(&e, LADDER_S[k])),
+            e: std::array::from_fn(|j| {
+                std::array::from_fn(|d| Flow::of(&e[j][d], digit_s(j, d + 1)))
+            }),
             terms: taylor_terms(&m),
             c_a,
+        }
+    }
+
+    /// M·y, by M's sparsity.
+    #[inline(always)]
+    fn m_times(&self, y: &V6) -> V6 {
+        let r = &self.rows;
+        V6::new(
+            r.m00 * y[0] + r.m01 * y[1] + y[3],
+            r.m10 * y[0] + r.m11 * y[1] + r.m12 * y[2],
+            r.m20 * y[0],
+            y[4],
+            y[5],
+            0.0,
+        )
+    }
+
+    /// Row `row` (0 or 1) of M·y.
+    #[inline(always)]
+    fn m_row(&self, row: usize, y: &V6) -> f64 {
+        let r = &self.rows;
+        if row == 0 {
+            r.m00 * y[0] + r.m01 * y[1] + y[3]
+        } else {
+            r.m10 * y[0] + r.m11 * y[1] + r.m12 * y[2]
         }
     }
 
     /// e^{M·h}·y for 0 ≤ h < BASE_S·16^LEVELS: the tabulated maps of h's hexadecimal digits
     /// (in units of BASE_S) and a Taylor series for the rest.
     fn apply(&self, h: f64, y: &V6) -> V6 {
-        let top = 16f64.powi(LEVELS as i32) - 1.0;
-        let n = (h / BASE_S).floor().clamp(0.0, top);
-        let mut out = taylor(&self.m, self.terms, h - n * BASE_S, y);
-        let mut digits = n as u32;
+        let (n, r) = digits_of(h);
+        let mut out = self.taylor(r, y);
+        let mut digits = n;
         for level in &self.e {
             if digits == 0 {
                 break;
             }
             let d = (digits & 15) as usize;
             if d > 0 {
-                out = level[d - 1] * out;
+                out = level[d - 1].apply(&out);
             }
             digits >>= 4;
         }
         out
     }
+
+    /// (e^{M·a}·y, e^{M·b}·y) as [`Maps::apply`]: the two chains of products are independent,
+    /// so the processor overlaps them (a step's midpoint and end).
+    fn apply_pair(&self, (a, b): (f64, f64), y: &V6) -> (V6, V6) {
+        let ((na, ra), (nb, rb)) = (digits_of(a), digits_of(b));
+        let (mut oa, mut ob) = (self.taylor(ra, y), self.taylor(rb, y));
+        let (mut da, mut db) = (na, nb);
+        for level in &self.e {
+            if da | db == 0 {
+                break;
+            }
+            let (ia, ib) = ((da & 15) as usize, (db & 15) as usize);
+            if ia > 0 {
+                oa = level[ia - 1].apply(&oa);
+            }
+            if ib > 0 {
+                ob = level[ib - 1].apply(&ob);
+            }
+            da >>= 4;
+            db >>= 4;
+        }
+        (oa, ob)
+    }
+
+    /// e^{M·r}·y by its Taylor series of `terms` terms (Horner's scheme), for ‖M·r‖ small.
+    fn taylor(&self, r: f64, y: &V6) -> V6 {
+        if r <= 0.0 {
+            return *y;
+        }
+        let mut out = *y;
+        for k in (1..=self.terms).rev() {
+            out = y + self.m_times(&out) * (r / f64::from(k));
+        }
+        out
+    }
+}
+
+/// The largest number of BASE_S a step of the tables holds, 16^LEVELS − 1.
+const MAX_DIGITS: u64 = (1 << (4 * LEVELS)) - 1;
+
+/// A step of `h` ≥ 0 s as n·BASE_S + r: n (at most [`MAX_DIGITS`]; its hexadecimal digits
+/// pick the tables' maps) and the rest r, s.
+#[inline(always)]
+fn digits_of(h: f64) -> (u64, f64) {
+    // The cast truncates (h ≥ 0: the floor) and saturates.
+    let n = ((h * (1.0 / BASE_S)) as u64).min(MAX_DIGITS);
+    (n, h - n as f64 * BASE_S)
+}
+
+/// The length of the tables' map of digit `d` at level `j`, d·BASE_S·16^j, s.
+fn digit_s(j: usize, d: usize) -> f64 {
+    d as f64 * BASE_S * (1u64 << (4 * j)) as f64
+}
+
+/// e^{M·s} for a multiple s of BASE_S below 16^LEVELS·BASE_S (a step of the ladder or its
+/// half), the product of the maps of its hexadecimal digits.
+fn digit_product(e: &[[M6; 15]; LEVELS], s: f64) -> Flow {
+    let mut digits = (s / BASE_S) as u32;
+    let mut out = M6::identity();
+    for level in e {
+        let d = (digits & 15) as usize;
+        if d > 0 {
+            out = level[d - 1] * out;
+        }
+        digits >>= 4;
+    }
+    Flow::of(&out, s)
 }
 
 /// e^{M·d·BASE_S·16^j} for j < LEVELS, d = 1…15: one exponential (nalgebra's Padé) and
 /// products.
-fn digit_maps(m: &M6) -> [[M6; 15]; LEVELS] {
-    let mut e = [[M6::identity(); 15]; LEVELS];
+fn digit_maps(m: &M6) -> Box<[[M6; 15]; LEVELS]> {
+    let mut e = Box::new([[M6::identity(); 15]; LEVELS]);
     let mut unit = (m * BASE_S).exp();
-    for level in &mut e {
+    for level in e.iter_mut() {
         level[0] = unit;
         for d in 1..15 {
             level[d] = level[d - 1] * unit;
@@ -176,35 +359,53 @@ fn taylor_terms(m: &M6) -> u32 {
     16
 }
 
-/// e^{M·r}·y by its Taylor series of `terms` terms (Horner's scheme), for ‖M·r‖ small.
-fn taylor(m: &M6, terms: u32, r: f64, y: &V6) -> V6 {
-    if r <= 0.0 {
-        return *y;
-    }
-    let mut out = *y;
-    for k in (1..=terms).rev() {
-        out = y + (m * out) * (r / f64::from(k));
-    }
-    out
-}
-
 /// Whether state `x` under input `u` is in the interior mode (`motoring` or regenerating),
 /// with the relative margin [`EDGE`].
 fn interior(system: &TractionSystem, x: &[f64; 3], u: &RoadPoint, motoring: bool) -> bool {
+    let l = system.limits(x[0], u);
+    interior_within(system, x, u, (l.lim, l.lim_r), motoring)
+}
+
+/// [`interior`] with the motoring and regenerating limits at `x` under `u` given, N·m.
+#[inline(always)]
+fn interior_within(
+    system: &TractionSystem,
+    x: &[f64; 3],
+    u: &RoadPoint,
+    (lim, lim_r): (f64, f64),
+    motoring: bool,
+) -> bool {
     let (v, torque, z) = (x[0], x[1], x[2]);
     let w = v * system.shaft_per_speed;
     if !(v * system.inv_standstill >= 1.0 + EDGE && w <= (1.0 - 1e3 * EDGE) * system.w_max) {
         return false;
     }
-    let l = system.limits(v, u);
-    let (hi, lo) = (l.lim * (1.0 - EDGE), -l.lim_r * (1.0 - EDGE));
+    let (hi, lo) = (lim * (1.0 - EDGE), -lim_r * (1.0 - EDGE));
     let demand = system.controller.gains.kp * (u.speed_m_s - v) + z;
     let sign_ok = if motoring {
-        torque > EDGE * l.lim
+        torque > EDGE * lim
     } else {
-        torque < -EDGE * l.lim_r
+        torque < -EDGE * lim_r
     };
     sign_ok && torque < hi && torque > lo && demand < hi && demand > lo
+}
+
+/// The outputs at time `t`, state `x` under `u` (road angle `angle`) if the loop is in the
+/// interior mode of `maps` there and within the drag bound, else `None`.
+#[inline(always)]
+fn interior_outputs(
+    system: &TractionSystem,
+    maps: &Maps,
+    (t, x): (f64, &[f64; 3]),
+    u: &RoadPoint,
+    angle: RoadAngle,
+) -> Option<TractionOutputs> {
+    let lim = system.limit.torque_at(x[0] * system.shaft_per_speed);
+    let lim_r = lim.min(system.regen_cap_nm * angle.cos);
+    let dv = x[0] - maps.v_ref;
+    let ok = interior_within(system, x, u, (lim, lim_r), maps.motoring)
+        && maps.c_a * dv * dv <= DRAG_TOL_N;
+    ok.then(|| system.outputs_on(t, x, u, lim, angle))
 }
 
 /// The state [v, T, z] of `y` about `v_ref`.
@@ -228,13 +429,19 @@ pub(super) fn propagate(
         rejected: 0,
     };
     let mut steps = FallbackSteps::new(run.w.step_s);
-    let (mut t, mut at_break) = (run.w.t0, true);
+    let (mut t, mut at_break, mut smooth) = (run.w.t0, true, false);
     while t < run.w.t_end {
         let b = boundary(run, t);
-        let reached = exact_piece(run, &mut tables, t, b, &mut stats);
+        let first = if smooth && !load_jumps(run, t) {
+            KINK_RUNG
+        } else {
+            0
+        };
+        let reached = exact_piece(run, &mut tables, (t, b), first, &mut stats);
         if reached > t {
             (steps, at_break) = (FallbackSteps::new(run.w.step_s), false);
         }
+        smooth = reached >= b;
         t = reached;
         if t < b {
             // Not linear here: the integrator to the breakpoint if the speed reference ramps
@@ -371,19 +578,37 @@ fn table_for(run: &mut Run, tables: &mut Vec<Maps>, x: &[f64; 3], t: f64, b: f64
     {
         return Some(i);
     }
-    (tables.len() < MAX_TABLES).then(|| {
-        tables.push(Maps::new(&run.system, motoring, v));
-        tables.len() - 1
-    })
+    (tables.len() < MAX_TABLES).then(|| push_table(tables, &run.system, motoring, v))
 }
 
-/// Exact steps from `t0` towards `b` while the loop stays in its interior mode; returns the
-/// time reached (`b`, or where a step would leave the mode).
+/// Whether the input jumps at `t` (a held grade's step, a speed reference's jump).
+fn load_jumps(run: &mut Run, t: f64) -> bool {
+    run.road.value_at(t, true) != run.road.value_at(t, false)
+}
+
+/// Builds the table of (`motoring`, `v_ref`) at the end of `tables`, returns its index. Out
+/// of line: the tables' construction needs a large stack frame, which the step loop should
+/// not carry.
+#[inline(never)]
+#[cold]
+fn push_table(
+    tables: &mut Vec<Maps>,
+    system: &TractionSystem,
+    motoring: bool,
+    v_ref: f64,
+) -> usize {
+    tables.push(Maps::new(system, motoring, v_ref));
+    tables.len() - 1
+}
+
+/// Exact steps from `t0` towards `b` while the loop stays in its interior mode, the first of
+/// them of the ladder's rung `first`; returns the time reached (`b`, or where a step would
+/// leave the mode).
 fn exact_piece(
     run: &mut Run,
     tables: &mut Vec<Maps>,
-    t0: f64,
-    b: f64,
+    (t0, b): (f64, f64),
+    first: usize,
     stats: &mut IntegrationStats<3>,
 ) -> f64 {
     let x = stats.x_end;
@@ -392,45 +617,77 @@ fn exact_piece(
     };
     let maps = &tables[i];
     run.system.mode.set(Mode::FREE);
-    let (mut t, mut h_level) = (t0, FIRST_STEP_S);
-    while t < b {
-        let last = b - t <= 1.5 * h_level;
-        let h = if last { b - t } else { h_level };
-        let Some((s, y)) = exact_step(run, maps, t, h, &stats.x_end) else {
-            return t;
+    let u0 = run.road.value_at(t0, false);
+    let mut start = Sample {
+        t: t0,
+        u: u0,
+        q: grade_term(
+            &run.system,
+            maps.v_ref,
+            RoadAngle::from_grade_pct(u0.grade_pct),
+        ),
+    };
+    let mut rung = first;
+    while start.t < b {
+        let last = b - start.t <= 1.5 * LADDER_S[rung];
+        let (h, rung_maps) = if last {
+            (b - start.t, None)
+        } else {
+            (LADDER_S[rung], Some(rung))
         };
-        run.tally.on_step(&run.system, &s);
-        locate_extremes(run, maps, &s, &y);
+        let Some(step) = exact_step(run, maps, &start, (h, rung_maps), &stats.x_end) else {
+            return start.t;
+        };
+        let s = &step.sample;
+        run.tally.on_step_with(&run.system, s, step.outputs);
+        locate_extremes(run, maps, s, &step.y);
         stats.x_end = s.x1;
         stats.steps += 1;
-        t = if last { b } else { s.t1_s };
-        h_level = (h_level * GROWTH).min(MAX_STEP_S);
+        // Inside the piece the input is continuous: the end's sample starts the next step.
+        start = step.end;
+        rung = (rung + 1).min(RUNGS - 1);
+        if last {
+            break;
+        }
     }
     b
 }
 
-/// The grade term g = −F(V, α)/m_eq of eq. (1) at the reference speed under `u`, m/s².
-fn grade_term(system: &TractionSystem, v_ref: f64, u: &RoadPoint) -> f64 {
-    let angle = RoadAngle::from_grade_pct(u.grade_pct);
+/// The input and the grade term at one time of a step.
+struct Sample {
+    /// Time, s.
+    t: f64,
+    /// The input there (from the right at a step's start, from the left at its end).
+    u: RoadPoint,
+    /// The grade term there ([`grade_term`]), m/s².
+    q: f64,
+}
+
+/// The grade term g = −F(V, α)/m_eq of eq. (1) at the reference speed on the road's angle
+/// `angle`, m/s².
+fn grade_term(system: &TractionSystem, v_ref: f64, angle: RoadAngle) -> f64 {
     -system.road.at(v_ref, angle, 0.0, 1.0).total_n() * system.inv_m_eq
 }
 
-/// One exact step of length `h` from (`t`, `x`), with its augmented start and end; `None` if
-/// its midpoint or end leaves the interior mode or the drag bound.
+/// One exact step of length `h` from `start` (state `x`): its sample, its augmented start
+/// and end, its midpoint and end outputs and its end's sample; `None` if its midpoint or end
+/// leaves the interior mode or the drag bound. `rung` is the ladder's rung of the step, whose
+/// maps the table holds whole; else the step is the tables' product.
 fn exact_step(
     run: &mut Run,
     maps: &Maps,
-    t: f64,
-    h: f64,
+    start: &Sample,
+    (h, rung): (f64, Option<usize>),
     x: &[f64; 3],
-) -> Option<(StepSample<3, RoadPoint>, [V6; 2])> {
+) -> Option<ExactStep> {
+    let (t, q0) = (start.t, start.q);
     let (tm, t1) = (t + 0.5 * h, t + h);
-    let u0 = run.road.value_at(t, false);
     let um = run.road.value_at(tm, false);
     let u1 = run.road.value_at(t1, true);
     let (sys, v_ref) = (&run.system, maps.v_ref);
     let kp = sys.controller.gains.kp;
-    let [q0, qm, q1] = [&u0, &um, &u1].map(|u| grade_term(sys, v_ref, u));
+    let [am, a1] = [&um, &u1].map(|u| RoadAngle::from_grade_pct(u.grade_pct));
+    let (qm, q1) = (grade_term(sys, v_ref, am), grade_term(sys, v_ref, a1));
     let y0 = V6::new(
         kp * (x[0] - v_ref),
         x[1],
@@ -439,16 +696,17 @@ fn exact_step(
         kp * (4.0 * qm - 3.0 * q0 - q1) / h,
         kp * 4.0 * (q0 - 2.0 * qm + q1) / (h * h),
     );
-    let ym = maps.apply(0.5 * h, &y0);
-    let y1 = maps.apply(0.5 * h, &ym);
-    let (xm, x1) = (unpack(&ym, v_ref, kp), unpack(&y1, v_ref, kp));
-    let ok = |x: &[f64; 3], u: &RoadPoint| {
-        interior(sys, x, u, maps.motoring) && maps.c_a * (x[0] - v_ref).powi(2) <= DRAG_TOL_N
+    let (ym, y1) = match rung {
+        Some(k) => (maps.halves[k].apply(&y0), maps.fulls[k].apply(&y0)),
+        None => maps.apply_pair((0.5 * h, h), &y0),
     };
-    let s = StepSample {
+    let (xm, x1) = (unpack(&ym, v_ref, kp), unpack(&y1, v_ref, kp));
+    let om = interior_outputs(sys, maps, (tm, &xm), &um, am)?;
+    let o1 = interior_outputs(sys, maps, (t1, &x1), &u1, a1)?;
+    let sample = StepSample {
         t0_s: t,
         x0: *x,
-        u0,
+        u0: start.u,
         tm_s: tm,
         xm,
         um,
@@ -456,16 +714,44 @@ fn exact_step(
         x1,
         u1,
     };
-    (ok(&xm, &um) && ok(&x1, &u1)).then_some((s, [y0, y1]))
+    let end = Sample {
+        t: t1,
+        u: u1,
+        q: q1,
+    };
+    Some(ExactStep {
+        sample,
+        y: [y0, ym, y1],
+        outputs: (om, o1),
+        end,
+    })
+}
+
+/// What [`exact_step`] finds.
+struct ExactStep {
+    sample: StepSample<3, RoadPoint>,
+    /// The augmented state at the start, the midpoint and the end.
+    y: [V6; 3],
+    /// The outputs at the midpoint and the end.
+    outputs: (TractionOutputs, TractionOutputs),
+    /// The end's sample, the next step's start.
+    end: Sample,
 }
 
 /// Largest number of (safeguarded Newton) steps for an interior extremum.
 const ROOT_STEPS: u32 = 12;
+/// The Newton iteration for an extremum's time stops at a step below ROOT_TOL times the
+/// step's length (the extremum's value is flat in its time: its error is of the order of
+/// the square of this, relative).
+const ROOT_TOL: f64 = 1e-6;
 
 /// Locates the interior maxima of |T| and of the speed error |V − v| (after the settle time)
-/// of one exact step on its solution, when they could exceed the run's so far (a bound from
-/// the end values and slopes), and hands them to the accumulators.
-fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: &[V6; 2]) {
+/// of one exact step on its solution, when they could exceed the run's so far, and hands
+/// them to the accumulators. Each half of the step is looked at apart: a maximum lies in a
+/// half whose slope turns from away from zero to towards it, and is looked for there only
+/// if it could exceed the run's so far (the bound of a concave arc: its end tangents'
+/// intersection).
+fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: &[V6; 3]) {
     let h = s.t1_s - s.t0_s;
     let kp = run.system.controller.gains.kp;
     let (peak, err) = run.tally.acc.extremes_so_far();
@@ -475,41 +761,93 @@ fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: 
         err
     };
     // Row 1 of M·y is dT/ds; row 0 is K_p·dv/ds, so the speed error's slope is −row 0/K_p.
-    let torque = (1, 1.0, peak);
-    let speed_err = (0, -1.0 / kp, err);
-    for (row, scale, best) in [torque, speed_err] {
-        let value = |y: &V6| if row == 1 { y[1] } else { -y[0] / kp };
-        let slope = |y: &V6| scale * (maps.m.row(row) * y)[0];
-        let (v0, v1) = (value(&y[0]), value(&y[1]));
-        let (d0, d1) = (slope(&y[0]), slope(&y[1]));
-        // An interior maximum of |value|: its slope turns from away from zero to towards it.
-        let away = |v: f64, d: f64| v * d > 0.0;
-        let bound = v0.abs().max(v1.abs()) + 0.25 * h * (d0.abs() + d1.abs());
-        if !(away(v0, d0) && !away(v1, d1) && v0 * v1 > 0.0) || bound < best {
-            continue;
+    let torque = Quantity {
+        row: 1,
+        scale: 1.0,
+        best: peak,
+    };
+    let speed_err = Quantity {
+        row: 0,
+        scale: -1.0 / kp,
+        best: err,
+    };
+    for q in [torque, speed_err] {
+        let ends = y.map(|y| (q.value(&y), q.slope(maps, &y)));
+        for half in 0..2 {
+            let (a, b) = (ends[half], ends[half + 1]);
+            if !q.may_peak(a, b, 0.5 * h) {
+                continue;
+            }
+            // From the vertex of the slope's linear interpolant, on the solution from the
+            // half's start.
+            let guess = 0.5 * h * a.1 / (a.1 - b.1);
+            let slope_and_rate = |c: f64| {
+                let yc = maps.apply(c, &y[half]);
+                let my = maps.m_times(&yc);
+                (q.scale * my[q.row], q.scale * maps.m_row(q.row, &my), yc)
+            };
+            let (sc, yc) = root(slope_and_rate, 0.5 * h, guess, a.1);
+            let tc = s.t0_s + 0.5 * h * half as f64 + sc;
+            let x = unpack(&yc, maps.v_ref, kp);
+            let u = run.road.value_at(tc, false);
+            let o = run.system.outputs(tc, &x, &u);
+            run.tally.acc.add_extremum(&o.sample);
         }
-        // The slope and its rate at c: rows of M·y(c) and M·(M·y(c)).
-        let slope_and_rate = |c: f64| {
-            let my = maps.m * maps.apply(c, &y[0]);
-            let rate = scale * (maps.m.row(row) * my)[0];
-            (scale * my[row], rate)
-        };
-        let sc = root(slope_and_rate, h, d0);
-        let tc = s.t0_s + sc;
-        let x = unpack(&maps.apply(sc, &y[0]), maps.v_ref, kp);
-        let u = run.road.value_at(tc, false);
-        let o = run.system.outputs(tc, &x, &u);
-        run.tally.acc.add_extremum(&o.sample);
     }
 }
 
-/// A root in (0, h) of the function `f` gives with its derivative, f(0) = `f0` and f(h) of
-/// the opposite sign: Newton's method kept inside the bracket (bisection where a Newton step
-/// would leave it), until a step below 1e-9·h (the extremum's value is flat in its time).
-fn root(f: impl Fn(f64) -> (f64, f64), h: f64, f0: f64) -> f64 {
-    let (mut a, mut b, mut c) = (0.0, h, 0.5 * h);
-    for _ in 0..ROOT_STEPS {
-        let (fc, dc) = f(c);
+/// The torque or the speed error as a function of the augmented state.
+struct Quantity {
+    /// Its row of the state (the torque) or of K_p times the speed deviation.
+    row: usize,
+    /// The quantity per unit of that row.
+    scale: f64,
+    /// The run's largest |quantity| so far.
+    best: f64,
+}
+
+impl Quantity {
+    #[inline(always)]
+    fn value(&self, y: &V6) -> f64 {
+        self.scale * y[self.row]
+    }
+
+    /// Its rate: row `row` of M·y, scaled.
+    #[inline(always)]
+    fn slope(&self, maps: &Maps, y: &V6) -> f64 {
+        self.scale * maps.m_row(self.row, y)
+    }
+
+    /// Whether an arc of length `len` from (value, slope) `a` to `b` has an interior maximum
+    /// of |value| that could exceed the best so far.
+    fn may_peak(&self, a: (f64, f64), b: (f64, f64), len: f64) -> bool {
+        let away = |(v, d): (f64, f64)| v * d > 0.0;
+        if !(away(a) && !away(b) && a.0 * b.0 > 0.0) {
+            return false;
+        }
+        let (da, db) = (a.1.abs(), b.1.abs());
+        let rise = if da + db > 0.0 {
+            len * da * db / (da + db)
+        } else {
+            0.0
+        };
+        a.0.abs().max(b.0.abs()) + rise >= self.best
+    }
+}
+
+/// A root in (0, h) of the function `f` gives with its derivative (and the state there),
+/// f(0) = `f0` and f(h) of the opposite sign, from `guess`: Newton's method kept inside the
+/// bracket (bisection where a Newton step would leave it), until a step below
+/// [`ROOT_TOL`]·h; returns the last point evaluated and its state.
+fn root(f: impl Fn(f64) -> (f64, f64, V6), h: f64, guess: f64, f0: f64) -> (f64, V6) {
+    let (mut a, mut b) = (0.0, h);
+    let mut c = if guess > 0.0 && guess < h {
+        guess
+    } else {
+        0.5 * h
+    };
+    let (mut fc, mut dc, mut yc) = f(c);
+    for _ in 1..ROOT_STEPS {
         if fc == 0.0 {
             break;
         }
@@ -524,11 +862,11 @@ fn root(f: impl Fn(f64) -> (f64, f64), h: f64, f0: f64) -> f64 {
         } else {
             0.5 * (a + b)
         };
-        let done = (next - c).abs() <= 1e-9 * h;
-        c = next;
-        if done {
+        if (next - c).abs() <= ROOT_TOL * h {
             break;
         }
+        c = next;
+        (fc, dc, yc) = f(c);
     }
-    c
+    (c, yc)
 }
