@@ -121,7 +121,7 @@ struct Maps {
     rows: Rows,
     /// e^{M·d·BASE_S·16^j} at [j][d − 1].
     e: [[Flow; 15]; LEVELS],
-    /// e^{M·h/2} and e^{M·h} for the ladder's steps h = FIRST_STEP_S·GROWTH^k at [k]: a
+    /// e^{M·h/2} and e^{M·h} for the ladder's steps h = FIRST_STEP_S·GROWTH^k at index k: a
     /// step of the ladder (its midpoint and its end) is two matrix–vector products.
     halves: [Flow; RUNGS],
     fulls: [Flow; RUNGS],
