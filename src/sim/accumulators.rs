@@ -164,6 +164,28 @@ impl Accumulators {
         }
     }
 
+    /// Adds `other`, the sums of a stretch of the same run recorded with its times starting
+    /// at 0, as if its steps had been added here shifted by `shift_s`: the integrals add, a
+    /// peak of `other` larger than this one's replaces it (at its time + `shift_s`; on a tie
+    /// the earlier, this one's, stays). `other`'s window and settle time are its own: the
+    /// caller records it with the ones this run applies to that stretch.
+    pub fn append(&mut self, other: &Accumulators, shift_s: f64) {
+        self.duration_s += other.duration_s;
+        if other.peak_torque_nm > self.peak_torque_nm {
+            self.peak_torque_nm = other.peak_torque_nm;
+            self.peak_torque_time_s = other.peak_torque_time_s + shift_s;
+        }
+        if other.max_speed_error > self.max_speed_error {
+            self.max_speed_error = other.max_speed_error;
+            self.max_speed_error_time_s = other.max_speed_error_time_s + shift_s;
+        }
+        self.torque_sq_int += other.torque_sq_int;
+        self.time_above_cont_s += other.time_above_cont_s;
+        self.energy_motoring_j += other.energy_motoring_j;
+        self.energy_regen_j += other.energy_regen_j;
+        self.time_at_limit_s += other.time_at_limit_s;
+    }
+
     /// The peak |torque| and the largest |speed error| so far.
     pub fn extremes_so_far(&self) -> (f64, f64) {
         (self.peak_torque_nm, self.max_speed_error)

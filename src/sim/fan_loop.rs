@@ -26,12 +26,14 @@ use super::accumulators::{AccumulatorSettings, Accumulators, OutputSample, RunSu
 use super::control::{FirstOrderLag, PiController, PiGains};
 use super::engine::{LoadCycle, PieceCursor, RunSpan, StepSample, System, Tolerance, integrate};
 
+mod pieces;
 mod plateau;
 use super::integrator::{Integrator, Rk4};
 use super::{SimError, default_step_s};
 use crate::envelope::Envelope;
 use crate::fan::{FanDuty, FanLoad, accel_time_s};
 use crate::units::{rad_s_to_rpm, rpm_to_rad_s, w_to_kw};
+pub use pieces::{FanPart, FanPieces, FanTransient, TRANSIENT_MAX_S, TransientKind};
 
 /// The torque limit the PI command is clamped to: the smaller of a fixed torque and a motor
 /// envelope, whichever are given (no clamp if neither).
@@ -290,6 +292,7 @@ impl LoadCycle for DamperSchedule {
 }
 
 /// The fan plant with its controller, as a [`System`] over [ω, T, z].
+#[derive(Debug, Clone)]
 struct FanSystem {
     inv_inertia: f64,
     inv_tau: f64,
@@ -425,6 +428,32 @@ fn trace_row(t_s: f64, o: &FanOutputs, u: &FanInput) -> FanTraceRow {
     }
 }
 
+/// What a fan run records of each step: its statistics and, if asked for, its trace.
+struct StepRecorder<'s> {
+    system: &'s FanSystem,
+    acc: Accumulators,
+    trace: Option<Vec<FanTraceRow>>,
+    /// The end of the last step: the start of the next one unless the input jumped.
+    prev: Option<(FanInput, FanOutputs)>,
+}
+
+impl StepRecorder<'_> {
+    /// Records one step: its start, midpoint and end in the statistics, its end in the trace.
+    fn step(&mut self, s: &StepSample<3, FanInput>) {
+        let o0 = match self.prev.take() {
+            Some((u, o)) if u == s.u0 => o,
+            _ => self.system.outputs(s.t0_s, &s.x0, &s.u0),
+        };
+        let om = self.system.outputs(s.tm_s, &s.xm, &s.um);
+        let o1 = self.system.outputs(s.t1_s, &s.x1, &s.u1);
+        self.acc.add_step(&o0.sample, &om.sample, &o1.sample);
+        if let Some(tr) = self.trace.as_mut() {
+            tr.push(trace_row(s.t1_s, &o1, &s.u1));
+        }
+        self.prev = Some((s.u1, o1));
+    }
+}
+
 /// Run the fan closed loop with classical RK4 ([`run_fan_with`] with [`Rk4`]).
 ///
 /// # Errors
@@ -451,9 +480,9 @@ pub fn run_fan_with<I: Integrator>(
     let from_s = settings.from_s;
     let system = FanSystem::new(params);
     let mut schedule = DamperSchedule::new(params, startup_s);
-    let mut acc = Accumulators::new(settings);
+    let acc = Accumulators::new(settings);
     let x0 = [0.0; 3];
-    let mut trace = start_trace(options, params, end_s, step_s, &system, &mut schedule, &x0);
+    let trace = start_trace(options, params, end_s, step_s, &system, &mut schedule, &x0);
     let stops = [from_s];
     let span = RunSpan {
         t_start_s: 0.0,
@@ -462,21 +491,13 @@ pub fn run_fan_with<I: Integrator>(
         stops_s: if from_s > 0.0 { &stops } else { &[] },
         adaptive: options.adaptive,
     };
-    // The end sample of one step is the start sample of the next unless the input jumped.
-    let mut prev: Option<(FanInput, FanOutputs)> = None;
-    let mut observe = |s: &StepSample<3, FanInput>| {
-        let o0 = match prev.take() {
-            Some((u, o)) if u == s.u0 => o,
-            _ => system.outputs(s.t0_s, &s.x0, &s.u0),
-        };
-        let om = system.outputs(s.tm_s, &s.xm, &s.um);
-        let o1 = system.outputs(s.t1_s, &s.x1, &s.u1);
-        acc.add_step(&o0.sample, &om.sample, &o1.sample);
-        if let Some(tr) = trace.as_mut() {
-            tr.push(trace_row(s.t1_s, &o1, &s.u1));
-        }
-        prev = Some((s.u1, o1));
+    let mut rec = StepRecorder {
+        system: &system,
+        acc,
+        trace,
+        prev: None,
     };
+    let mut observe = |s: &StepSample<3, FanInput>| rec.step(s);
     // Adaptive runs without a late window skip each damper phase's plateau (`plateau`);
     // fixed steps integrate every step (the reference).
     let stats = if options.adaptive.is_some() && from_s == 0.0 {
@@ -492,6 +513,7 @@ pub fn run_fan_with<I: Integrator>(
     } else {
         integrate(&system, &mut schedule, integrator, x0, &span, &mut observe)?
     };
+    let (acc, trace) = (rec.acc, rec.trace);
     Ok(FanRun {
         summary: acc.summary(),
         startup_s,

@@ -54,8 +54,8 @@ pub use engine::{
     IntegrationStats, LoadCycle, PieceCursor, RunSpan, StepSample, System, Tolerance, integrate,
 };
 pub use fan_loop::{
-    DamperSchedule, FanInput, FanLoopParams, FanRun, FanRunOptions, FanTraceRow, TorqueLimit,
-    run_fan, run_fan_with, write_trace_csv,
+    DamperSchedule, FanInput, FanLoopParams, FanPart, FanPieces, FanRun, FanRunOptions,
+    FanTraceRow, FanTransient, TorqueLimit, TransientKind, run_fan, run_fan_with, write_trace_csv,
 };
 pub use integrator::{DormandPrince45, Euler, Integrator, Rk4, Ros34Pw2, StepResult};
 pub use road_profile::{

@@ -52,10 +52,15 @@ impl Phases {
                 .collect(),
         )
     }
+
+    /// The phases [a, b), in time order.
+    pub(super) fn spans(&self) -> &[(f64, f64)] {
+        &self.0
+    }
 }
 
 /// The equilibrium [ω, T, z] of the loop under input `u`, if its torque is inside the limit.
-fn equilibrium(system: &FanSystem, u: &FanInput) -> Option<[f64; 3]> {
+pub(super) fn equilibrium(system: &FanSystem, u: &FanInput) -> Option<[f64; 3]> {
     let w = u.speed_ref_rad_s;
     let torque = u.k_nm_s2 * w * w.abs();
     (w > 0.0 && torque.abs() < system.limit.at(w)).then_some([w, torque, torque])
@@ -84,9 +89,9 @@ where
     I: Integrator,
     F: FnMut(&StepSample<3, FanInput>),
 {
-    let Some(tol) = span.adaptive else {
+    if span.adaptive.is_none() {
         return integrate(system, schedule, integrator, [0.0; 3], span, observe);
-    };
+    }
     let mut stats = IntegrationStats {
         x_end: [0.0; 3],
         steps: 0,
@@ -94,45 +99,86 @@ where
     };
     for &(a, b) in &phases.0 {
         let eq = equilibrium(system, &schedule.value_at(0.5 * (a + b), false));
-        let mut t = a;
-        while t < b {
-            if let Some(eq) = eq.filter(|e| settled(&stats.x_end, e, &tol)) {
-                observe(&plateau_step(schedule, eq, t, b));
-                stats.x_end = eq;
-                stats.steps += 1;
-                break;
-            }
-            // No remainder shorter than half a window.
-            let t1 = if b - t < 1.5 * WINDOW_S {
-                b
-            } else {
-                t + WINDOW_S
-            };
-            let window = RunSpan {
-                t_start_s: t,
-                t_end_s: t1,
-                stops_s: &[],
-                ..*span
-            };
-            let s = integrate(
-                system,
-                schedule,
-                integrator,
-                stats.x_end,
-                &window,
-                &mut *observe,
-            )?;
-            stats.x_end = s.x_end;
-            stats.steps += s.steps;
-            stats.rejected += s.rejected;
-            t = t1;
+        let end = settle(
+            system,
+            schedule,
+            integrator,
+            span,
+            (a, b),
+            eq,
+            &mut stats,
+            observe,
+        )?;
+        if let (Some(eq), Some(t)) = (eq, end) {
+            observe(&plateau_step(schedule, eq, t, b));
+            stats.x_end = eq;
+            stats.steps += 1;
         }
     }
     Ok(stats)
 }
 
+/// Integrates the phase [a, b) from `stats.x_end` in windows of [`WINDOW_S`] (the last one
+/// up to `b` when less than one and a half windows remain) until the state is settled on the
+/// phase's equilibrium `eq`, adding to `stats`. Returns the time it settled at (a window
+/// start before `b`), or `None` if it did not settle before `b` (then `stats.x_end` is the
+/// state at `b`). Without a tolerance in `span` nothing counts as settled.
+///
+/// # Errors
+/// As [`integrate`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn settle<L, I, F>(
+    system: &FanSystem,
+    schedule: &mut L,
+    integrator: &I,
+    span: &RunSpan<'_>,
+    (a, b): (f64, f64),
+    eq: Option<[f64; 3]>,
+    stats: &mut IntegrationStats<3>,
+    observe: &mut F,
+) -> Result<Option<f64>, SimError>
+where
+    L: LoadCycle<Value = FanInput>,
+    I: Integrator,
+    F: FnMut(&StepSample<3, FanInput>),
+{
+    let mut t = a;
+    while t < b {
+        if let (Some(eq), Some(tol)) = (eq, span.adaptive)
+            && settled(&stats.x_end, &eq, &tol)
+        {
+            return Ok(Some(t));
+        }
+        // No remainder shorter than half a window.
+        let t1 = if b - t < 1.5 * WINDOW_S {
+            b
+        } else {
+            t + WINDOW_S
+        };
+        let window = RunSpan {
+            t_start_s: t,
+            t_end_s: t1,
+            stops_s: &[],
+            ..*span
+        };
+        let s = integrate(
+            system,
+            schedule,
+            integrator,
+            stats.x_end,
+            &window,
+            &mut *observe,
+        )?;
+        stats.x_end = s.x_end;
+        stats.steps += s.steps;
+        stats.rejected += s.rejected;
+        t = t1;
+    }
+    Ok(None)
+}
+
 /// One step from `t0` to `t1` at the equilibrium `eq`.
-fn plateau_step<L: LoadCycle<Value = FanInput>>(
+pub(super) fn plateau_step<L: LoadCycle<Value = FanInput>>(
     schedule: &mut L,
     eq: [f64; 3],
     t0: f64,
