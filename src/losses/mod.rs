@@ -17,6 +17,7 @@
 
 pub mod battery;
 pub mod fit;
+pub mod winding;
 /// Efficiency-map files (read with the catalog, which names them: [`crate::catalog::map`]).
 pub use crate::catalog::map;
 
@@ -27,6 +28,7 @@ use crate::valid;
 
 pub use fit::{FitOptions, LossFit, fit_loss_model};
 pub use map::{EfficiencyMap, MapError, MapPoint, MapProblem};
+pub use winding::{WindingEnergy, hold_energy};
 
 /// Temperature coefficient of the resistance of annealed copper, 1/K (at 20 °C).
 pub const COPPER_ALPHA_PER_K: f64 = 0.003_93;
@@ -632,30 +634,45 @@ pub fn mission_energy_into(
         dc_returned_j: 0.0,
     };
     let corner = model.field_weakening.map(|fw| fw.corner_speed_rad_s);
+    for_each_node(points, corner, |wh, t, sp| {
+        e.add_node(model, winding_temp_c, wh, (t, sp), bus.as_deref_mut());
+    });
+    Ok(e)
+}
+
+/// Calls `node(weight_s, torque_nm, speed_rad_s)` at every quadrature node of the samples
+/// `points` with the field-weakening corner `corner_rad_s`: the pieces and the rule of
+/// [`mission_energy`] (each interval cut at the sign changes and the corner, sub-pieces above
+/// the corner, 3-point Gauss–Legendre on each).
+#[inline]
+fn for_each_node(
+    points: &[OperatingPoint],
+    corner_rad_s: Option<f64>,
+    mut node: impl FnMut(f64, f64, f64),
+) {
     for w in points.windows(2) {
         let (p0, p1) = (w[0], w[1]);
         let dt = p1.time_s - p0.time_s;
-        let (cuts, n) = sign_change_cuts(&p0, &p1, corner);
+        let (cuts, n) = sign_change_cuts(&p0, &p1, corner_rad_s);
         for c in cuts[..n].windows(2) {
             let (u0, u1) = (c[0], c[1]);
             if u1 <= u0 {
                 continue;
             }
-            let k = fw_subpieces(corner, &p0, &p1, (u0, u1));
+            let k = fw_subpieces(corner_rad_s, &p0, &p1, (u0, u1));
             for j in 0..k {
                 let (a, b) = (j as f64 / k as f64, (j + 1) as f64 / k as f64);
-                e.add_piece(
-                    model,
-                    winding_temp_c,
-                    (&p0, &p1),
-                    (u0 + (u1 - u0) * a, u0 + (u1 - u0) * b),
-                    dt,
-                    bus.as_deref_mut(),
-                );
+                let (v0, v1) = (u0 + (u1 - u0) * a, u0 + (u1 - u0) * b);
+                let h = (v1 - v0) * dt;
+                for (g, weight) in GL3 {
+                    let u = v0 + (v1 - v0) * g;
+                    let t = p0.torque_nm + (p1.torque_nm - p0.torque_nm) * u;
+                    let sp = p0.speed_rad_s + (p1.speed_rad_s - p0.speed_rad_s) * u;
+                    node(weight * h, t, sp);
+                }
             }
         }
     }
-    Ok(e)
 }
 
 /// How many equal sub-pieces the piece u ∈ [u0, u1] of p0 → p1 is integrated in: 1 below the
@@ -731,43 +748,51 @@ fn sign_change_cuts(
 }
 
 impl MissionEnergy {
-    /// Add the piece u ∈ [u0, u1] of the interval p0 → p1 (of length `dt` s) by 3-point
-    /// Gauss–Legendre.
+    /// Adds the quadrature node of weight `wh` s at (torque N·m, speed rad/s).
     #[inline]
-    fn add_piece(
+    fn add_node(
         &mut self,
         model: &LossModel,
         winding_temp_c: f64,
-        (p0, p1): (&OperatingPoint, &OperatingPoint),
-        (u0, u1): (f64, f64),
-        dt: f64,
-        mut bus: Option<&mut battery::BusProfile>,
+        wh: f64,
+        (t, sp): (f64, f64),
+        bus: Option<&mut battery::BusProfile>,
     ) {
-        let h = (u1 - u0) * dt;
-        for (node, weight) in GL3 {
-            let u = u0 + (u1 - u0) * node;
-            let t = p0.torque_nm + (p1.torque_nm - p0.torque_nm) * u;
-            let sp = p0.speed_rad_s + (p1.speed_rad_s - p0.speed_rad_s) * u;
-            let mech = t * sp;
-            let loss = model.loss_w(t, sp, winding_temp_c);
-            let elec = mech + loss;
-            let wh = weight * h;
-            self.shaft_j += wh * mech;
-            if mech > 0.0 {
-                self.shaft_motoring_j += wh * mech;
-            } else {
-                self.shaft_braking_j -= wh * mech;
-            }
-            self.losses_j += wh * loss;
-            if elec > 0.0 {
-                self.dc_drawn_j += wh * elec;
-            } else {
-                self.dc_returned_j -= wh * elec;
-            }
-            if let Some(b) = bus.as_deref_mut() {
-                b.push(wh, elec);
-            }
+        let mech = t * sp;
+        let loss = model.loss_w(t, sp, winding_temp_c);
+        self.add_power(wh, mech, loss, bus);
+    }
+
+    /// Adds the shaft power `mech` W and the loss `loss` W held for `wh` s.
+    #[inline]
+    fn add_power(&mut self, wh: f64, mech: f64, loss: f64, bus: Option<&mut battery::BusProfile>) {
+        let elec = mech + loss;
+        self.shaft_j += wh * mech;
+        if mech > 0.0 {
+            self.shaft_motoring_j += wh * mech;
+        } else {
+            self.shaft_braking_j -= wh * mech;
         }
+        self.losses_j += wh * loss;
+        if elec > 0.0 {
+            self.dc_drawn_j += wh * elec;
+        } else {
+            self.dc_returned_j -= wh * elec;
+        }
+        if let Some(b) = bus {
+            b.push(wh, elec);
+        }
+    }
+
+    /// Adds `other`, a mission run after this one (durations and energies add).
+    pub fn add(&mut self, other: &MissionEnergy) {
+        self.duration_s += other.duration_s;
+        self.shaft_j += other.shaft_j;
+        self.shaft_motoring_j += other.shaft_motoring_j;
+        self.shaft_braking_j += other.shaft_braking_j;
+        self.losses_j += other.losses_j;
+        self.dc_drawn_j += other.dc_drawn_j;
+        self.dc_returned_j += other.dc_returned_j;
     }
 }
 

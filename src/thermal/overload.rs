@@ -71,19 +71,86 @@ impl Overload {
         let mut theta = 1.0f64;
         let mut peak = theta;
         for w in points.windows(2) {
-            let (a, b) = (&w[0], &w[1]);
-            let h = b.time_s - a.time_s;
-            if h <= 0.0 {
-                continue;
-            }
-            let torque = 0.5 * (a.torque_nm + b.torque_nm);
-            let speed = (0.5 * (a.speed_rad_s + b.speed_rad_s)).abs();
-            let rated = cont.torque_at(speed.min(cont.max_speed_rad_s));
-            let q = (torque / rated).powi(2);
-            theta = q + (theta - q) * (-h / self.tau_s).exp();
+            theta = self.step(theta, &w[0], &w[1], cont);
             peak = peak.max(theta);
         }
         peak
+    }
+
+    /// The state after the interval a → b from `theta`: q held at the interval's midpoint
+    /// value, θ relaxing towards it exactly.
+    #[inline]
+    fn step(&self, theta: f64, a: &OperatingPoint, b: &OperatingPoint, cont: &Envelope) -> f64 {
+        let h = b.time_s - a.time_s;
+        if h <= 0.0 {
+            return theta;
+        }
+        let (q, e) = self.relaxation(a, b, cont);
+        q + (theta - q) * e
+    }
+
+    /// (q, e^(−h/τ)) of the interval a → b (h > 0).
+    #[inline]
+    fn relaxation(&self, a: &OperatingPoint, b: &OperatingPoint, cont: &Envelope) -> (f64, f64) {
+        let torque = 0.5 * (a.torque_nm + b.torque_nm);
+        let speed = (0.5 * (a.speed_rad_s + b.speed_rad_s)).abs();
+        let rated = cont.torque_at(speed.min(cont.max_speed_rad_s));
+        let q = (torque / rated).powi(2);
+        (q, (-(b.time_s - a.time_s) / self.tau_s).exp())
+    }
+
+    /// The state after `torque_nm` at `speed_rad_s` held for `duration_s` from `theta` (a
+    /// constant stretch: two samples of one value); it is also the stretch's highest, θ
+    /// moving monotonically towards q.
+    pub fn hold(
+        &self,
+        theta: f64,
+        (torque_nm, speed_rad_s): (f64, f64),
+        duration_s: f64,
+        cont: &Envelope,
+    ) -> f64 {
+        let a = OperatingPoint::new(0.0, torque_nm, speed_rad_s);
+        let b = OperatingPoint::new(duration_s, torque_nm, speed_rad_s);
+        self.step(theta, &a, &b, cont)
+    }
+
+    /// The pass over `points` as a function of the state it starts from: the model is linear
+    /// in θ, so after interval k θ_k = c_k + θ₀·d_k; [`OverloadPass::from`] gives its end and
+    /// highest state for any θ₀ without the exponentials.
+    pub fn pass(&self, points: &[OperatingPoint], cont: &Envelope) -> OverloadPass {
+        let (mut c, mut d) = (0.0f64, 1.0f64);
+        let mut lines = Vec::with_capacity(points.len());
+        for w in points.windows(2) {
+            if w[1].time_s - w[0].time_s <= 0.0 {
+                continue;
+            }
+            let (q, e) = self.relaxation(&w[0], &w[1], cont);
+            c = q + (c - q) * e;
+            d *= e;
+            lines.push((c, d));
+        }
+        OverloadPass { lines }
+    }
+}
+
+/// An overload pass as a function of its start state ([`Overload::pass`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverloadPass {
+    /// (c_k, d_k) after each interval.
+    lines: Vec<(f64, f64)>,
+}
+
+impl OverloadPass {
+    /// The state at the end and the highest state after the start, from `theta0` (both
+    /// `theta0` for an empty pass).
+    pub fn from(&self, theta0: f64) -> (f64, f64) {
+        let mut peak = theta0;
+        let mut end = theta0;
+        for &(c, d) in &self.lines {
+            end = c + theta0 * d;
+            peak = peak.max(end);
+        }
+        (end, peak)
     }
 }
 
