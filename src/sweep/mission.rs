@@ -72,36 +72,102 @@ fn add_piece(w: &mut Window, a: &Sample, b: &Sample, t0: f64, t1: f64) {
 /// Piecewise-constant thermal segments of `window_s` from a linearly interpolated trace:
 /// each segment has the window's RMS torque and mean speed. The last window may be shorter.
 pub fn bin(samples: &[Sample], window_s: f64) -> Vec<LoadSegment> {
-    let mut out = Vec::new();
     if samples.len() < 2 || window_s.is_nan() || window_s <= 0.0 {
-        return out;
+        return Vec::new();
     }
-    let t_start = samples[0].time_s;
-    let mut edge = t_start + window_s;
-    let mut cur = Window::default();
-    let flush = |cur: &mut Window, out: &mut Vec<LoadSegment>| {
+    let mut b = Binner::new(samples[0].time_s, window_s);
+    b.samples(samples, 0.0);
+    b.finish()
+}
+
+/// The segments of [`bin`] built from a trace given in stretches: stretches of samples
+/// (shifted in time), and constant stretches, whose whole windows are one segment (the
+/// windows they replace are identical, and a thermal segment is exact for any length).
+#[derive(Debug, Clone)]
+pub struct Binner {
+    window_s: f64,
+    edge: f64,
+    cur: Window,
+    last: Option<Sample>,
+    out: Vec<LoadSegment>,
+}
+
+impl Binner {
+    /// Windows of `window_s` (> 0) from `t_start_s`.
+    pub fn new(t_start_s: f64, window_s: f64) -> Binner {
+        Binner {
+            window_s,
+            edge: t_start_s + window_s,
+            cur: Window::default(),
+            last: None,
+            out: Vec::with_capacity(16),
+        }
+    }
+
+    /// Adds the samples `samples` shifted by `shift_s`, linear between them and from the last
+    /// sample added before.
+    pub fn samples(&mut self, samples: &[Sample], shift_s: f64) {
+        for s in samples {
+            let b = Sample::new(s.time_s + shift_s, s.torque_nm, s.speed_rad_s);
+            if let Some(a) = self.last {
+                self.piece(&a, &b, a.time_s);
+            }
+            self.last = Some(b);
+        }
+    }
+
+    /// Adds `torque_nm` at `speed_rad_s` held from the last sample's time to `t1_s`.
+    pub fn hold(&mut self, t1_s: f64, torque_nm: f64, speed_rad_s: f64) {
+        let Some(last) = self.last else {
+            return;
+        };
+        let a = Sample::new(last.time_s, torque_nm, speed_rad_s);
+        let b = Sample::new(t1_s, torque_nm, speed_rad_s);
+        let mut t0 = a.time_s;
+        if t1_s > self.edge {
+            // To the first edge, then every whole window after it as one segment.
+            add_piece(&mut self.cur, &a, &b, t0, self.edge);
+            self.flush();
+            t0 = self.edge;
+            let whole = ((t1_s - t0) / self.window_s).floor();
+            if whole >= 1.0 {
+                let d = whole * self.window_s;
+                self.out.push(LoadSegment::new(d, torque_nm, speed_rad_s));
+                t0 += d;
+            }
+            self.edge = t0 + self.window_s;
+        }
+        self.piece(&a, &b, t0);
+        self.last = Some(b);
+    }
+
+    /// The linear piece a → b from `t0` (≥ a's time) on.
+    fn piece(&mut self, a: &Sample, b: &Sample, mut t0: f64) {
+        while b.time_s > self.edge {
+            add_piece(&mut self.cur, a, b, t0, self.edge);
+            self.flush();
+            t0 = self.edge;
+            self.edge += self.window_s;
+        }
+        add_piece(&mut self.cur, a, b, t0, b.time_s);
+    }
+
+    fn flush(&mut self) {
+        let cur = std::mem::take(&mut self.cur);
         if cur.duration_s > 0.0 {
-            out.push(LoadSegment::new(
+            self.out.push(LoadSegment::new(
                 cur.duration_s,
                 (cur.t2_int / cur.duration_s).sqrt(),
                 cur.w_int / cur.duration_s,
             ));
         }
-        *cur = Window::default();
-    };
-    for pair in samples.windows(2) {
-        let (a, b) = (&pair[0], &pair[1]);
-        let mut t0 = a.time_s;
-        while b.time_s > edge {
-            add_piece(&mut cur, a, b, t0, edge);
-            flush(&mut cur, &mut out);
-            t0 = edge;
-            edge += window_s;
-        }
-        add_piece(&mut cur, a, b, t0, b.time_s);
     }
-    flush(&mut cur, &mut out);
-    out
+
+    /// The segments, the last window's (if any of it was added) included.
+    pub fn finish(mut self) -> Vec<LoadSegment> {
+        self.flush();
+        self.out
+    }
 }
 
 #[cfg(test)]

@@ -1,14 +1,19 @@
 //! A fan design (motor × set-point × damper duty): the closed-loop start-up and damper
 //! periods, and the checks of section 3.
 
+mod duties;
+
 use super::{
     Design, EnergyScale, FAN_THERMAL_WINDOW_S, Judged, Numerical, Outcome, SPEED_BAND_PCT, Stage,
-    energy, energy_j, fail, overload_check, record, thermal_check, thermal_metrics,
+    ThermalCycle, energy, energy_j, fail, overload_check, record, thermal_check, thermal_metrics,
 };
 use crate::check::{Check, CheckKind};
 use crate::fan::{self, FanDuty};
 use crate::reference::{fan_allowed_speed, fan_inertia_kgm2};
-use crate::sim::{DormandPrince45, FanRunOptions, Tolerance, run_fan_with};
+use crate::sim::{
+    DormandPrince45, FanLoopParams, FanPart, FanRun, FanRunOptions, RunSummary, SimError,
+    Tolerance, run_fan_with,
+};
 use crate::simulate::{self, SimulateError};
 use crate::study::{FanStudy, SimulationSettings};
 use crate::sweep::mission::{bin, samples};
@@ -52,7 +57,8 @@ fn static_checks(
     ])
 }
 
-/// Evaluates a fan design.
+/// Evaluates a fan design: from the pieces its duties share ([`duties`]) where they apply,
+/// else from its own full run.
 pub(super) fn evaluate(
     f: &FanStudy,
     sim: &SimulationSettings,
@@ -84,29 +90,59 @@ pub(super) fn evaluate(
         adaptive: Some(Tolerance::default()),
         ..FanRunOptions::default()
     };
+    let shared = use_pieces().then(|| duties::pieces(&params, &options, d));
+    if let Some((p, parts)) = shared
+        .flatten()
+        .as_deref()
+        .and_then(|p| Some((p, p.run.layout(open_fraction, period_s)?)))
+    {
+        out.checks
+            .extend(static_checks(f, d, set_point_rad_s, &duty)?);
+        return from_pieces(p, &parts, d, scale, out, judged);
+    }
     // A set-point the motor cannot reach at all is a verdict of the static checks.
-    let run = run_fan_with(&params, &options, &DormandPrince45);
+    let run = full_run(&params, &options);
     out.checks
         .extend(static_checks(f, d, set_point_rad_s, &duty)?);
-    let mut run = run.map_err(|e| fail(Stage::Simulation)(SimulateError::from(e)))?;
+    let run = run.map_err(|e| fail(Stage::Simulation)(SimulateError::from(e)))?;
+    from_run(run, d, scale, out, judged)
+}
+
+/// Whether duties are evaluated from their design's pieces (always, but in the tests that
+/// compare them with the full runs).
+fn use_pieces() -> bool {
+    #[cfg(test)]
+    return tests::MODE.get() == tests::Mode::Pieces;
+    #[cfg(not(test))]
+    true
+}
+
+/// A duty's own full run: adaptive Dormand–Prince (the fixed-step RK4 reference in the tests
+/// that ask for it).
+fn full_run(params: &FanLoopParams, options: &FanRunOptions) -> Result<FanRun, SimError> {
+    #[cfg(test)]
+    if tests::MODE.get() == tests::Mode::Reference {
+        let fixed = FanRunOptions {
+            adaptive: None,
+            ..*options
+        };
+        return crate::sim::run_fan(params, &fixed);
+    }
+    run_fan_with(params, options, &DormandPrince45)
+}
+
+/// The checks and metrics of a duty from its own full run.
+fn from_run(
+    mut run: FanRun,
+    d: &Design<'_>,
+    scale: EnergyScale<'_>,
+    out: &mut Outcome,
+    judged: Option<&mut Judged>,
+) -> Result<(), Numerical> {
     let trace = run.trace.take().unwrap_or_default();
     let samples = samples(&trace);
     let t = thermal_check(d.thermal, bin(&samples, FAN_THERMAL_WINDOW_S))?;
-    out.checks.push(Check::at_least(
-        CheckKind::SimRmsTorque,
-        run.summary.rms_torque_nm,
-        m.continuous_envelope().torque_at(set_point_rad_s),
-    ));
-    out.checks.push(Check::at_least(
-        CheckKind::SpeedTracking,
-        100.0 * run.summary.max_speed_error / set_point_rad_s,
-        SPEED_BAND_PCT,
-    ));
-    out.checks.push(t.check);
-    out.checks.push(overload_check(d, &samples));
-    out.metrics.rms_torque_nm = run.summary.rms_torque_nm;
-    out.metrics.peak_torque_nm = run.summary.peak_torque_nm;
-    thermal_metrics(out, &t.result);
+    cycle_checks(out, d, &run.summary, &t, overload_check(d, &samples));
     let winding = t.result.peak_winding_c.min(t.result.limit_c);
     let e = energy_j(d.losses, &samples, winding)?;
     energy(out, scale, e, run.end_s)?;
@@ -116,3 +152,66 @@ pub(super) fn evaluate(
     }
     Ok(())
 }
+
+/// The checks and metrics of a duty laid out as `parts` from its design's pieces `p`.
+fn from_pieces(
+    p: &duties::Pieces,
+    parts: &[FanPart],
+    d: &Design<'_>,
+    scale: EnergyScale<'_>,
+    out: &mut Outcome,
+    judged: Option<&mut Judged>,
+) -> Result<(), Numerical> {
+    let (summary, _) = p.run.summary(parts);
+    let t = thermal_check(d.thermal, p.segments(parts))?;
+    cycle_checks(out, d, &summary, &t, p.overload_check(parts));
+    let winding = t.result.peak_winding_c.min(t.result.limit_c);
+    let e = p.energy(parts, winding)?;
+    energy(out, scale, e, p.run.end_s(parts))?;
+    if let Some(j) = judged {
+        // The figures' trace, from the same pieces.
+        let mut run = p.run.run(parts, true);
+        let trace = run.trace.take().unwrap_or_default();
+        if let Some(j) = record(Some(j), d.thermal, samples(&trace), t.segments) {
+            run.trace = Some(trace);
+            j.fan_run = Some(run);
+        }
+    }
+    Ok(())
+}
+
+/// The simulated checks of a duty (RMS torque, speed tracking, thermal, overload, in this
+/// order) and its torque and thermal metrics.
+fn cycle_checks(
+    out: &mut Outcome,
+    d: &Design<'_>,
+    summary: &RunSummary,
+    t: &ThermalCycle,
+    overload: Check,
+) {
+    let m = d.motor;
+    let Params::Fan {
+        set_point_rad_s, ..
+    } = d.spec.params
+    else {
+        return;
+    };
+    out.checks.push(Check::at_least(
+        CheckKind::SimRmsTorque,
+        summary.rms_torque_nm,
+        m.continuous_envelope().torque_at(set_point_rad_s),
+    ));
+    out.checks.push(Check::at_least(
+        CheckKind::SpeedTracking,
+        100.0 * summary.max_speed_error / set_point_rad_s,
+        SPEED_BAND_PCT,
+    ));
+    out.checks.push(t.check);
+    out.checks.push(overload);
+    out.metrics.rms_torque_nm = summary.rms_torque_nm;
+    out.metrics.peak_torque_nm = summary.peak_torque_nm;
+    thermal_metrics(out, &t.result);
+}
+
+#[cfg(test)]
+mod tests;

@@ -39,6 +39,7 @@ use std::collections::BTreeMap;
 use crate::catalog::Inverter;
 use crate::catalog::{Catalog, Motor};
 use crate::check::{self, Check, CheckKind};
+use crate::envelope::Envelope;
 use crate::losses::battery::{BusProfile, ShiftScale};
 use crate::losses::{LossModel, OperatingPoint, mission_energy_into};
 use crate::reference::SizingError;
@@ -835,23 +836,37 @@ pub(crate) fn thermal_check_once(
 /// catalog peak duration and, on an inverter, the inverter's against its own (phase current
 /// |T|/k_t); the worse of the two.
 pub(crate) fn overload_check(d: &Design<'_>, points: &[OperatingPoint]) -> Check {
+    let models = overload_models(d);
+    overload_verdict(
+        &models,
+        models.iter().map(|(o, rated)| o.peak(points, rated)),
+    )
+}
+
+/// The overload models of design `d` with the rating each judges against: the motor's
+/// (its continuous envelope), then its inverter's if it has one (the continuous current as
+/// a torque).
+pub(crate) fn overload_models(d: &Design<'_>) -> Vec<(Overload, Envelope)> {
     let m = d.motor;
-    let o = Overload::from_motor(m);
-    let peak = o.peak(points, &m.continuous_envelope());
-    let motor = Check::at_least(CheckKind::Overload, 100.0 * peak, 100.0 * o.limit);
-    match d.inverter {
-        None => motor,
-        Some(inv) => {
-            let kt = m.torque_constant_nm_per_arms();
-            let (o, rated) = Overload::of_inverter(inv, kt);
-            let peak = o.peak(points, &rated);
-            motor.worse(Check::at_least(
-                CheckKind::Overload,
-                100.0 * peak,
-                100.0 * o.limit,
-            ))
-        }
+    let mut v = vec![(Overload::from_motor(m), m.continuous_envelope())];
+    if let Some(inv) = d.inverter {
+        v.push(Overload::of_inverter(inv, m.torque_constant_nm_per_arms()));
     }
+    v
+}
+
+/// The overload check from the highest state of each of `models` ([`overload_models`], in
+/// their order): the worst of their checks.
+pub(crate) fn overload_verdict(
+    models: &[(Overload, Envelope)],
+    peaks: impl Iterator<Item = f64>,
+) -> Check {
+    let mut checks = models
+        .iter()
+        .zip(peaks)
+        .map(|((o, _), peak)| Check::at_least(CheckKind::Overload, 100.0 * peak, 100.0 * o.limit));
+    let first = checks.next().expect("a motor's overload model");
+    checks.fold(first, Check::worse)
 }
 
 /// Shaft and net DC energy of a cycle's samples, J, with the winding at `winding_c`, and its
