@@ -43,9 +43,42 @@ fn round_to(x: f64, digits: usize) -> f64 {
     if x == 0.0 {
         return 0.0;
     }
+    if digits == SIGNIFICANT_DIGITS
+        && let Some(y) = round_sig_fast(x)
+    {
+        return y;
+    }
     format!("{:.*e}", digits.clamp(1, 17) - 1, x)
         .parse()
         .unwrap_or(x)
+}
+
+/// Powers of ten exact in an `f64` (10⁰ to 10²²).
+const EXACT_POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// [`round_to`] of a finite, non-zero `x` to [`SIGNIFICANT_DIGITS`] digits without the
+/// decimal string, or `None` where it cannot be sure (then the string decides).
+///
+/// *Method.* With 10ᵉ ≤ |x| < 10ᵉ⁺¹ and k = 5 − e, y = |x|·10ᵏ is in [10⁵, 10⁶); one
+/// multiplication (or division) by the exact 10^|k| (|k| ≤ 22) puts y within 1.2e-10 of the
+/// exact product, so rounding y to an integer n gives the exact value's six digits unless y's
+/// fraction is within 1e-9 of ½ (a possible tie: `None`). Then n (< 2⁵³) and 10^|k| are
+/// exact, and the one division (or multiplication) n/10ᵏ is the nearest `f64` to the decimal
+/// n·10⁻ᵏ: what parsing that decimal gives.
+fn round_sig_fast(x: f64) -> Option<f64> {
+    let a = x.abs();
+    let k = 5 - a.log10().floor() as i32;
+    let p = *EXACT_POW10.get(k.unsigned_abs() as usize)?;
+    let y = if k >= 0 { a * p } else { a / p };
+    if !(1e5..1e6).contains(&y) || (y - y.floor() - 0.5).abs() < 1e-9 {
+        return None;
+    }
+    let n = y.round();
+    let r = if k >= 0 { n / p } else { n * p };
+    Some(r.copysign(x))
 }
 
 /// The shortest decimal within a few units in the last place of `x` (at most 17 digits, so
@@ -158,6 +191,57 @@ pub fn is_noisy(cell: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fast path gives the decimal string's value wherever it answers (random values of
+    /// every magnitude, six-digit decimals and exact ties), and answers nearly everywhere.
+    #[test]
+    fn the_fast_rounding_is_the_strings() {
+        let slow = |x: f64| -> f64 { format!("{x:.5e}").parse().unwrap() };
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let (mut answered, mut n) = (0u32, 0u32);
+        let mut values = vec![
+            1.0,
+            0.5,
+            999_999.5,
+            9_999_995.0,
+            1.234_565,
+            2.5e-5,
+            1e22,
+            1e-21,
+        ];
+        for _ in 0..200_000 {
+            // xorshift: values of every magnitude from 1e-25 to 1e25 and both signs.
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let m = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let e = ((state & 0xff) as f64 / 255.0 * 50.0 - 25.0).round();
+            let sign = if state & 0x100 == 0 { 1.0 } else { -1.0 };
+            let x = sign * (1.0 + 9.0 * m) * 10f64.powf(e);
+            if e.abs() <= 15.0 {
+                n += 1;
+                answered += u32::from(round_sig_fast(x).is_some());
+            }
+            values.push(x);
+            // Six-digit decimals and their ties.
+            let d = (state >> 20) % 1_000_000;
+            values.push(d as f64 / 1e3);
+            values.push((d as f64 + 0.5) / 1e6);
+        }
+        for x in values {
+            if let Some(y) = round_sig_fast(x) {
+                assert_eq!(y.to_bits(), slow(x).to_bits(), "{x:e}");
+            }
+            if x != 0.0 {
+                assert_eq!(round_sig(x).to_bits(), slow(x).to_bits(), "{x:e}");
+            }
+        }
+        // Between 1e-15 and 1e16 only near-ties (one in 5e8) go to the string.
+        assert!(
+            f64::from(answered) > 0.999 * f64::from(n),
+            "{answered} of {n}"
+        );
+    }
 
     fn same(a: f64, b: f64) -> bool {
         a.to_bits() == b.to_bits()
