@@ -29,9 +29,7 @@ fn static_checks(
 ) -> Result<[Check; 4], Numerical> {
     let m = d.motor;
     let inertia = fan_inertia_kgm2(f, Some(m.rotor_inertia_kgm2)).map_err(fail(Stage::Physics))?;
-    // A motor that cannot run the fan at any set-point allows none: 0 min⁻¹.
-    let allowed = fan_allowed_speed(f, duty, m.cont_torque_nm, m.base_speed_rad_s, inertia)
-        .map_or(0.0, |a| a.speed_rad_s);
+    let allowed = allowed_speed_rad_s(f, duty, m.cont_torque_nm, m.base_speed_rad_s, inertia);
     let accel_nm = duty.accel_torque_factor * fan::load_torque_nm(f.load.k_open, set_point_rad_s);
     Ok([
         Check::at_least(
@@ -55,6 +53,60 @@ fn static_checks(
             rad_s_to_rpm(set_point_rad_s),
         ),
     ])
+}
+
+/// Everything [`fan_allowed_speed`] is computed from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct AllowedSpeedKey {
+    load: crate::fan::FanLoad,
+    rated_speed_rad_s: f64,
+    duty: FanDuty,
+    cont_torque_nm: f64,
+    corner_speed_rad_s: f64,
+    inertia_kgm2: f64,
+}
+
+/// How many allowed speeds a thread keeps before it starts afresh: more than the duties of
+/// one motor (50 in the default study), which all its set-points share. Not a verdict: a
+/// speed not kept is computed again.
+const ALLOWED_SPEEDS_KEPT: usize = 256;
+
+thread_local! {
+    /// The allowed speeds this thread computed, with their inputs (a pure function of them).
+    static ALLOWED_SPEEDS: std::cell::RefCell<Vec<(AllowedSpeedKey, f64)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The highest allowed set-point of eq. (10)–(11) ([`fan_allowed_speed`]), rad/s; 0 for a
+/// motor that cannot run the fan at any set-point. It does not depend on the set-point, so a
+/// motor's set-points share it (kept per thread with its inputs).
+fn allowed_speed_rad_s(
+    f: &FanStudy,
+    duty: &FanDuty,
+    cont_torque_nm: f64,
+    corner_speed_rad_s: f64,
+    inertia_kgm2: f64,
+) -> f64 {
+    let key = AllowedSpeedKey {
+        load: f.load,
+        rated_speed_rad_s: f.rated_speed_rad_s,
+        duty: *duty,
+        cont_torque_nm,
+        corner_speed_rad_s,
+        inertia_kgm2,
+    };
+    ALLOWED_SPEEDS.with_borrow_mut(|kept| {
+        if let Some(&(_, w)) = kept.iter().find(|(k, _)| *k == key) {
+            return w;
+        }
+        let w = fan_allowed_speed(f, duty, cont_torque_nm, corner_speed_rad_s, inertia_kgm2)
+            .map_or(0.0, |a| a.speed_rad_s);
+        if kept.len() >= ALLOWED_SPEEDS_KEPT {
+            kept.clear();
+        }
+        kept.push((key, w));
+        w
+    })
 }
 
 /// Evaluates a fan design: from the pieces its duties share ([`duties`]) where they apply,
