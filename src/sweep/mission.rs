@@ -202,4 +202,39 @@ mod tests {
         let t2: f64 = seg.iter().map(|g| g.torque_nm.powi(2) * g.duration_s).sum();
         assert!((t2 - 1000.0 / 3.0).abs() < 1e-9);
     }
+
+    #[test]
+    fn a_held_stretch_bins_as_its_trace_with_its_whole_windows_merged() {
+        // A ramp, 100 s held at 10 N m, a ramp down: as one trace and in stretches.
+        let ramp = [s(0.0, 0.0, 0.0), s(3.0, 10.0, 100.0)];
+        let down = [s(0.0, 10.0, 100.0), s(2.5, 4.0, 50.0)];
+        let mut trace = ramp.to_vec();
+        trace.push(s(103.0, 10.0, 100.0));
+        trace.extend(
+            down.iter()
+                .map(|p| s(p.time_s + 103.0, p.torque_nm, p.speed_rad_s)),
+        );
+        let whole = bin(&trace, 5.0);
+        let mut b = Binner::new(0.0, 5.0);
+        b.samples(&ramp, 0.0);
+        b.hold(103.0, 10.0, 100.0);
+        b.samples(&down, 103.0);
+        let merged = b.finish();
+        let sum = |g: &[LoadSegment], f: &dyn Fn(&LoadSegment) -> f64| -> f64 {
+            g.iter().map(|x| x.duration_s * f(x)).sum()
+        };
+        for f in [
+            &(|_: &LoadSegment| 1.0) as &dyn Fn(&LoadSegment) -> f64,
+            &|x: &LoadSegment| x.torque_nm * x.torque_nm,
+            &|x: &LoadSegment| x.speed_rad_s,
+        ] {
+            assert!((sum(&whole, f) - sum(&merged, f)).abs() < 1e-9 * sum(&whole, f));
+        }
+        // [0, 5) ramp and hold, [5, 100) one segment, [100, 105) hold and ramp, [105, 105.5).
+        assert_eq!(whole.len(), 22);
+        assert_eq!(merged.len(), 4);
+        assert_eq!(merged[0].torque_nm.to_bits(), whole[0].torque_nm.to_bits());
+        assert!((merged[1].duration_s - 95.0).abs() < 1e-12);
+        assert!((merged[2].torque_nm - whole[20].torque_nm).abs() < 1e-12);
+    }
 }
