@@ -84,9 +84,7 @@ where
         let hi = (lo + block_size).min(total);
         let (first, block) = std::mem::take(&mut pending);
         let (sunk, next) = rayon::join(
-            || {
-                (block.into_iter().enumerate()).try_for_each(|(k, r)| sink(first + k, r))
-            },
+            || (block.into_iter().enumerate()).try_for_each(|(k, r)| sink(first + k, r)),
             || evaluate(lo, hi),
         );
         sunk?;
