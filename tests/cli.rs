@@ -496,6 +496,28 @@ fn simulate_runs_a_traction_design_on_any_cycle_file() {
 /// Piped (not a terminal), a run prints progress lines to standard error: designs done, the
 /// share of the expected work and the time left; a bad interval is bad input.
 #[test]
+fn a_short_piped_run_still_prints_its_last_progress_line() {
+    // Shorter than the 10 s between lines (on any machine but a stalled one): the last line
+    // is printed all the same, with the time taken.
+    let out = scratch("progress-short");
+    let o = motorsizer(&[
+        "run",
+        "tests/data/studies/small.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("progress: "))
+        .collect();
+    let last = lines.last().expect("a progress line");
+    assert!(last.contains(" designs/s, swept in "), "{err}");
+}
+
+#[test]
 fn a_piped_run_prints_progress_lines_weighted_by_expected_work() {
     let out = scratch("progress");
     let o = motorsizer(&[
@@ -516,12 +538,18 @@ fn a_piped_run_prints_progress_lines_weighted_by_expected_work() {
         .filter(|l| l.starts_with("progress: "))
         .collect();
     assert!(lines.len() > 10, "{err}");
-    for l in &lines {
+    let (last, during) = lines.split_last().unwrap();
+    for l in during {
         assert!(
             l.contains(" designs (") && l.contains("% of the expected work") && l.contains(" left"),
             "{l}"
         );
     }
+    // The last line says the sweep is done and what it took.
+    assert!(
+        last.contains(" designs (100.0 % of the expected work)") && last.contains("swept in "),
+        "{last}"
+    );
     // The expected work share grows with every line (one design per line, one thread).
     let share = |l: &str| -> f64 {
         let a = l.find(" designs (").unwrap() + " designs (".len();

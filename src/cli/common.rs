@@ -79,14 +79,18 @@ pub fn pool(jobs: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
 pub const PROGRESS_LINE_INTERVAL_S: f64 = 10.0;
 
 /// The sweep's progress on standard error: a bar on a terminal; otherwise one line at most
-/// every [`PROGRESS_LINE_INTERVAL_S`] (designs done, rate, estimated time left). Both
+/// every [`PROGRESS_LINE_INTERVAL_S`] (designs done, rate, estimated time left) and a last
+/// line when the sweep is done (designs, rate, time taken), so a short run says so too. Both
 /// estimate the time left from each design's expected cost ([`motorsizer::sweep::cost`]), not
 /// from the count of designs: the costly traction designs come first.
 pub struct Progress {
     bar: Option<ProgressBar>,
     started: std::time::Instant,
-    /// When the last line was printed.
-    last_line: std::sync::Mutex<std::time::Instant>,
+    /// When the last line was printed, and the furthest progress seen with its time, s.
+    last_line: std::sync::Mutex<(
+        std::time::Instant,
+        Option<(motorsizer::sweep::Progress, f64)>,
+    )>,
     interval: std::time::Duration,
 }
 
@@ -114,18 +118,22 @@ impl Progress {
         Ok(Progress {
             bar,
             started: now,
-            last_line: std::sync::Mutex::new(now),
+            last_line: std::sync::Mutex::new((now, None)),
             interval: std::time::Duration::from_secs_f64(line_interval_s),
         })
     }
 
     /// Reports `p` (called from the worker threads).
     pub fn update(&self, p: motorsizer::sweep::Progress) {
-        let Ok(mut last_line) = self.last_line.lock() else {
+        let Ok(mut last) = self.last_line.lock() else {
             return;
         };
         let now = std::time::Instant::now();
         let elapsed = now.duration_since(self.started).as_secs_f64();
+        let (last_line, furthest) = &mut *last;
+        if furthest.is_none_or(|(f, _)| p.done > f.done) {
+            *furthest = Some((p, elapsed));
+        }
         let left = p.seconds_left(elapsed);
         if let Some(bar) = &self.bar {
             bar.set_length(p.work_total);
@@ -142,22 +150,37 @@ impl Progress {
             return;
         }
         *last_line = now;
-        eprintln!(
-            "progress: {}/{} designs ({:.1} % of the expected work), {:.0} designs/s, about {} left",
-            p.done,
-            p.total,
-            100.0 * p.work_done as f64 / p.work_total.max(1) as f64,
-            p.done.saturating_sub(p.at_start.0) as f64 / elapsed.max(1e-9),
-            left.map_or("? s".into(), |s| format!("{s:.0} s"))
-        );
+        let left = left.map_or("? s".into(), |s| format!("{s:.0} s"));
+        eprintln!("{}, about {left} left", line(&p, elapsed));
     }
 
-    /// Clears the bar.
+    /// Clears the bar; without one, prints the last line if the sweep evaluated its last
+    /// design, with the time it took.
     pub fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
+            return;
+        }
+        let Ok(last) = self.last_line.lock() else {
+            return;
+        };
+        if let (_, Some((p, elapsed))) = &*last
+            && p.done >= p.total
+        {
+            eprintln!("{}, swept in {elapsed:.1} s", line(p, *elapsed));
         }
     }
+}
+
+/// A progress line's designs, share of the expected work and rate.
+fn line(p: &motorsizer::sweep::Progress, elapsed_s: f64) -> String {
+    format!(
+        "progress: {}/{} designs ({:.1} % of the expected work), {:.0} designs/s",
+        p.done,
+        p.total,
+        100.0 * p.work_done as f64 / p.work_total.max(1) as f64,
+        p.done.saturating_sub(p.at_start.0) as f64 / elapsed_s.max(1e-9),
+    )
 }
 
 /// A batch error as a failure: exit 2 for bad input, 1 otherwise.

@@ -12,14 +12,19 @@ use crate::study::{DriveKind, DriveStudy, Shift};
 
 /// Expected evaluation times of the kinds of work in a row, µs on one core. The defaults are
 /// the per-design figures of `cargo bench --bench sweep -- evaluate` on the 2-core
-/// development machine on 2026-12-21 (traction 36.2 ms for the default study's 16 one-hour
-/// missions and 5 route phases, a fan row 0.33 ms, a pump row 42 µs); only their ratios
-/// matter.
+/// development machine on 2026-12-21, after the fan's shared pieces and the propagator's
+/// second pass (traction 21.7 ms for the default study's 16 one-hour missions and 5 route
+/// phases; a fan design's 50 damper duties 0.424 ms, 8.5 µs a row; a pump row 3.7 µs); only
+/// their ratios matter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExpectedCost {
     /// One closed-loop traction mission or route phase.
     pub mission_us: f64,
-    /// One fan damper duty (a fan row) or one duty-cycle drive's cycle.
+    /// One fan damper duty (a fan row), built from its design's shared pieces.
+    pub fan_duty_us: f64,
+    /// One duty-cycle drive's cycle: a closed-loop run with its thermal check and energy
+    /// (not benchmarked; the figure of a fan row before the shared pieces, 0.33 ms, the same
+    /// kind of work).
     pub duty_us: f64,
     /// An algebraic row (a pump).
     pub algebraic_us: f64,
@@ -28,9 +33,10 @@ pub struct ExpectedCost {
 impl Default for ExpectedCost {
     fn default() -> Self {
         ExpectedCost {
-            mission_us: 36_200.0 / 21.0,
+            mission_us: 21_700.0 / 21.0,
+            fan_duty_us: 424.0 / 50.0,
             duty_us: 330.0,
-            algebraic_us: 42.0,
+            algebraic_us: 3.7,
         }
     }
 }
@@ -43,7 +49,8 @@ impl ExpectedCost {
                 let runs = f64::from(t.road_profiles) + shift.phases.len() as f64;
                 self.mission_us * runs
             }
-            DriveKind::Fan(_) | DriveKind::Duty(_) => self.duty_us,
+            DriveKind::Fan(_) => self.fan_duty_us,
+            DriveKind::Duty(_) => self.duty_us,
             DriveKind::Pump(_) => self.algebraic_us,
         };
         us.round().max(1.0) as u64
@@ -65,7 +72,7 @@ mod tests {
         };
         use crate::study::Kind;
         let (t, f, p) = (cost(Kind::Traction), cost(Kind::Fan), cost(Kind::Pump));
-        assert!(t > 10 * f && f > 2 * p && p >= 1, "{t} {f} {p}");
+        assert!(t > 1000 * f && f > p && p >= 1, "{t} {f} {p}");
         // Traction: one mission's cost per load-case mission and per route phase.
         let DriveKind::Traction(tr) = &study.drives[study.first(Kind::Traction).unwrap()].kind
         else {
