@@ -603,6 +603,19 @@ pub fn mission_energy(
     mission_energy_into(model, points, winding_temp_c, None)
 }
 
+/// The checks of a mission's inputs: a valid model and at least two valid operating points.
+pub(crate) fn check_mission(model: &LossModel, points: &[OperatingPoint]) -> Result<(), LossError> {
+    model.validate()?;
+    if points.len() < 2 {
+        return Err(LossError::invalid(
+            "number of operating points",
+            points.len() as f64,
+            "at least 2",
+        ));
+    }
+    check_points(points)
+}
+
 /// As [`mission_energy`], also adding the DC power at every quadrature node to `bus` (for the
 /// battery's power limits, [`battery::Battery::share`]).
 ///
@@ -614,16 +627,8 @@ pub fn mission_energy_into(
     winding_temp_c: f64,
     mut bus: Option<&mut battery::BusProfile>,
 ) -> Result<MissionEnergy, LossError> {
-    model.validate()?;
+    check_mission(model, points)?;
     valid::finite("winding_temp_c", winding_temp_c)?;
-    if points.len() < 2 {
-        return Err(LossError::invalid(
-            "number of operating points",
-            points.len() as f64,
-            "at least 2",
-        ));
-    }
-    check_points(points)?;
     let mut e = MissionEnergy {
         duration_s: points[points.len() - 1].time_s - points[0].time_s,
         shaft_j: 0.0,

@@ -13,7 +13,7 @@
 //! is then drawn at every temperature, r ≥ 0), else node by node.
 
 use super::battery::BusProfile;
-use super::{LossError, LossModel, MissionEnergy, OperatingPoint, check_points, for_each_node};
+use super::{LossError, LossModel, MissionEnergy, OperatingPoint, for_each_node};
 use crate::valid;
 
 /// The energy of one set of samples as a function of the winding temperature.
@@ -36,15 +36,7 @@ impl WindingEnergy {
     /// # Errors
     /// As [`mission_energy`](super::mission_energy).
     pub fn new(model: &LossModel, points: &[OperatingPoint]) -> Result<WindingEnergy, LossError> {
-        model.validate()?;
-        if points.len() < 2 {
-            return Err(LossError::invalid(
-                "number of operating points",
-                points.len() as f64,
-                "at least 2",
-            ));
-        }
-        check_points(points)?;
+        super::check_mission(model, points)?;
         let mut fixed = zero(points[points.len() - 1].time_s - points[0].time_s);
         let (mut copper_j, mut all_drawn, mut nodes) = (0.0, true, Vec::new());
         let corner = model.field_weakening.map(|fw| fw.corner_speed_rad_s);
