@@ -545,6 +545,19 @@ pub struct MissionEnergy {
 }
 
 impl MissionEnergy {
+    /// No energy yet over a mission of `duration_s`.
+    pub(crate) fn none(duration_s: f64) -> MissionEnergy {
+        MissionEnergy {
+            duration_s,
+            shaft_j: 0.0,
+            shaft_motoring_j: 0.0,
+            shaft_braking_j: 0.0,
+            losses_j: 0.0,
+            dc_drawn_j: 0.0,
+            dc_returned_j: 0.0,
+        }
+    }
+
     /// Net DC-bus energy, drawn minus returned, J.
     pub fn dc_net_j(&self) -> f64 {
         self.dc_drawn_j - self.dc_returned_j
@@ -629,15 +642,7 @@ pub fn mission_energy_into(
 ) -> Result<MissionEnergy, LossError> {
     check_mission(model, points)?;
     valid::finite("winding_temp_c", winding_temp_c)?;
-    let mut e = MissionEnergy {
-        duration_s: points[points.len() - 1].time_s - points[0].time_s,
-        shaft_j: 0.0,
-        shaft_motoring_j: 0.0,
-        shaft_braking_j: 0.0,
-        losses_j: 0.0,
-        dc_drawn_j: 0.0,
-        dc_returned_j: 0.0,
-    };
+    let mut e = MissionEnergy::none(points[points.len() - 1].time_s - points[0].time_s);
     let corner = model.field_weakening.map(|fw| fw.corner_speed_rad_s);
     for_each_node(points, corner, |wh, t, sp| {
         e.add_node(model, winding_temp_c, wh, (t, sp), bus.as_deref_mut());

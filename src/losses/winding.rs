@@ -37,7 +37,7 @@ impl WindingEnergy {
     /// As [`mission_energy`](super::mission_energy).
     pub fn new(model: &LossModel, points: &[OperatingPoint]) -> Result<WindingEnergy, LossError> {
         super::check_mission(model, points)?;
-        let mut fixed = zero(points[points.len() - 1].time_s - points[0].time_s);
+        let mut fixed = MissionEnergy::none(points[points.len() - 1].time_s - points[0].time_s);
         let (mut copper_j, mut all_drawn, mut nodes) = (0.0, true, Vec::new());
         let corner = model.field_weakening.map(|fw| fw.corner_speed_rad_s);
         for_each_node(points, corner, |wh, t, sp| {
@@ -112,20 +112,8 @@ pub fn hold_energy(
     winding_temp_c: f64,
     bus: Option<&mut BusProfile>,
 ) -> MissionEnergy {
-    let mut e = zero(duration_s);
+    let mut e = MissionEnergy::none(duration_s);
     let loss = model.loss_w(torque_nm, speed_rad_s, winding_temp_c);
     e.add_power(duration_s, torque_nm * speed_rad_s, loss, bus);
     e
-}
-
-fn zero(duration_s: f64) -> MissionEnergy {
-    MissionEnergy {
-        duration_s,
-        shaft_j: 0.0,
-        shaft_motoring_j: 0.0,
-        shaft_braking_j: 0.0,
-        losses_j: 0.0,
-        dc_drawn_j: 0.0,
-        dc_returned_j: 0.0,
-    }
 }
