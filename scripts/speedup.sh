@@ -18,7 +18,8 @@ field() { # timing.json key -> value
 }
 for r in $(seq "$rounds"); do
   for j in 1 2; do
-    "$bin" run "$study" --jobs "$j" --out "$work/j$j" --force >/dev/null
+    "$bin" run "$study" --jobs "$j" --out "$work/j$j" --force >/dev/null 2>"$work/err" \
+      || { cat "$work/err" >&2; exit 1; }
     echo "$(field "$work/j$j/timing.json" wall_time_s) $(field "$work/j$j/timing.json" sweep)" >>"$work/t$j"
     echo "round $r, --jobs $j: $(tail -n 1 "$work/t$j" | awk '{ printf "%.2f s (sweep %.2f s)", $1, $2 }')"
   done

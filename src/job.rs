@@ -439,8 +439,9 @@ pub fn finish_into(
     let result = crate::run::finish(ctx, sweep)?;
     let finish_s = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
-    let (summary, files) = output::write_run(dir, ctx, &result)?;
-    let pictures = output::pictures::write(dir, ctx, &result, &summary)?;
+    let (summary, files, pictures) = output::write_run(dir, ctx, &result, |summary| {
+        output::pictures::write(dir, ctx, &result, summary)
+    })?;
     write_file_list(dir, files.iter().chain(&pictures))?;
     Ok(Finished {
         result,

@@ -278,12 +278,28 @@ pub fn read_outcomes(
     read_outcomes_with_length(path, space, drives, catalog).map(|(o, _)| o)
 }
 
-/// The column indices of the schema in a file whose header is [`header`].
-struct Columns(std::collections::HashMap<String, usize>);
+/// The column indices of the schema in a file whose header is [`header`]; each check's
+/// required and available columns are found once, not per row.
+struct Columns {
+    by_name: std::collections::HashMap<String, usize>,
+    checks: Vec<(CheckKind, usize, usize)>,
+}
 
 impl Columns {
+    fn new(header: Vec<String>) -> Columns {
+        let by_name: std::collections::HashMap<String, usize> =
+            header.into_iter().zip(0..).collect();
+        let checks = (CheckKind::ALL.into_iter())
+            .map(|k| {
+                let [req, avail, _] = check_columns(k);
+                (k, by_name[&req], by_name[&avail])
+            })
+            .collect();
+        Columns { by_name, checks }
+    }
+
     fn at(&self, name: &str) -> usize {
-        self.0[name]
+        self.by_name[name]
     }
 }
 
@@ -303,7 +319,7 @@ fn columns<R: std::io::Read>(rdr: &mut csv::Reader<R>, shown: &str) -> Result<Co
             path: shown.to_string(),
         });
     }
-    Ok(Columns(header.into_iter().zip(0..).collect()))
+    Ok(Columns::new(header))
 }
 
 /// As [`read_outcomes`], also giving the length in bytes of the complete rows read (where a
@@ -351,15 +367,18 @@ pub fn read_outcomes_with_length(
     Ok((out, end as u64))
 }
 
-/// Calls `f` with every outcome of a complete `designs.csv`, one row at a time (constant
-/// memory).
-pub fn for_each_outcome(
+/// Calls `f` with the outcomes of a complete `designs.csv` in file order, `rows` rows at a
+/// time (memory bounded by `rows`, not by the file). Each chunk's rows are parsed in parallel
+/// on the current rayon pool; a bad row is reported as the first one in file order.
+pub fn for_each_chunk(
     path: &Path,
     space: &crate::sweep::DesignSpace,
     drives: &[DriveStudy],
     catalog: &crate::catalog::Catalog,
-    mut f: impl FnMut(&Outcome) -> Result<(), String>,
+    rows: usize,
+    mut f: impl FnMut(&[Outcome]) -> Result<(), String>,
 ) -> Result<(), ReadError> {
+    use rayon::prelude::*;
     let shown = path.display().to_string();
     let csv_err = |e: csv::Error| ReadError::Csv {
         path: shown.clone(),
@@ -367,22 +386,31 @@ pub fn for_each_outcome(
     };
     let mut rdr = csv::ReaderBuilder::new().from_path(path).map_err(csv_err)?;
     let cols = columns(&mut rdr, &shown)?;
-    for rec in rdr.records() {
-        let rec = rec.map_err(csv_err)?;
-        let line = rec.position().map_or(0, |p| p.line());
-        let bad = |message: String| ReadError::Row {
-            path: shown.clone(),
-            line,
-            message,
+    let mut records = rdr.records();
+    loop {
+        let chunk: Vec<csv::StringRecord> = (records.by_ref().take(rows.max(1)))
+            .collect::<Result<_, _>>()
+            .map_err(csv_err)?;
+        let Some(last) = chunk.last() else {
+            return Ok(());
         };
-        let o = read_row(&rec, &cols, space, drives, catalog).map_err(bad)?;
-        f(&o).map_err(|m| ReadError::Row {
+        let line = |r: &csv::StringRecord| r.position().map_or(0, |p| p.line());
+        let parsed: Vec<Result<Outcome, ReadError>> = (chunk.par_iter())
+            .map(|rec| {
+                read_row(rec, &cols, space, drives, catalog).map_err(|message| ReadError::Row {
+                    path: shown.clone(),
+                    line: line(rec),
+                    message,
+                })
+            })
+            .collect();
+        let outcomes = parsed.into_iter().collect::<Result<Vec<_>, _>>()?;
+        f(&outcomes).map_err(|message| ReadError::Row {
             path: shown.clone(),
-            line,
-            message: m,
+            line: line(last),
+            message,
         })?;
     }
-    Ok(())
 }
 
 /// The figures of a row, by column name.
@@ -471,10 +499,16 @@ fn read_row(
         read_metrics(&f)?
     };
     let mut checks = Vec::new();
-    for k in CheckKind::ALL {
-        let [req, avail, _] = check_columns(k);
-        if !cell(&req).is_empty() || !cell(&avail).is_empty() {
-            checks.push(Check::at_least(k, f(&req)?, f(&avail)?));
+    for &(k, req, avail) in &cols.checks {
+        if !rec[req].is_empty() || !rec[avail].is_empty() {
+            // The column's name is built only for an empty (unbounded) or a bad cell.
+            let at = |i: usize, which: usize| match &rec[i] {
+                "" => Ok(read_unbounded(&check_columns(k)[which], cell("message"))),
+                c => c.parse::<f64>().map_err(|_| {
+                    format!("column {}: {c:?} is not a number", check_columns(k)[which])
+                }),
+            };
+            checks.push(Check::at_least(k, at(req, 0)?, at(avail, 1)?));
         }
     }
     let seeds = match (cell("seeds_passed"), cell("seeds_total")) {

@@ -221,18 +221,45 @@ fn csv_bytes(
 }
 
 /// Writes the files of a run that come after the sweep into `dir` (`designs.csv` was
-/// streamed during it): `checks.csv` (every check of every design, tidy), `pareto.csv`
-/// (every Pareto-optimal set, by its objectives in the study's order), `best.csv` (the set
-/// best in each objective)
-/// and `summary.json`, each atomically. Returns the summary and the paths written.
-pub fn write_run(
+/// streamed during it): `checks.csv` (every check of every design, tidy, from `designs.csv`)
+/// beside `pareto.csv` (every Pareto-optimal set, by its objectives in the study's order),
+/// `best.csv` (the set best in each objective), `summary.json` and then whatever `then` writes
+/// from the summary (the figures and the report), each atomically. Returns the summary, the
+/// paths written and `then`'s result.
+pub fn write_run<T: Send>(
     dir: &Path,
     ctx: &crate::sweep::Context<'_>,
     result: &crate::run::RunResult,
-) -> Result<(summary::Summary, Vec<PathBuf>), OutputError> {
-    let study = ctx.study;
+    then: impl FnOnce(&summary::Summary) -> Result<T, OutputError> + Send,
+) -> Result<(summary::Summary, Vec<PathBuf>, T), OutputError> {
     let checks_path = dir.join("checks.csv");
-    checks_csv::write(&dir.join("designs.csv"), &checks_path, ctx)?;
+    let (checks, sets) = rayon::join(
+        || checks_csv::write(&dir.join("designs.csv"), &checks_path, ctx),
+        || {
+            let (sum, paths) = write_sets(dir, ctx, result)?;
+            let after = then(&sum)?;
+            Ok::<_, OutputError>((sum, paths, after))
+        },
+    );
+    checks?;
+    let (sum, [pareto_path, best_path, summary_path], after) = sets?;
+    let paths = vec![
+        dir.join("designs.csv"),
+        checks_path,
+        pareto_path,
+        best_path,
+        summary_path,
+    ];
+    Ok((sum, paths, after))
+}
+
+/// `pareto.csv`, `best.csv` and `summary.json` of [`write_run`], with their paths.
+fn write_sets(
+    dir: &Path,
+    ctx: &crate::sweep::Context<'_>,
+    result: &crate::run::RunResult,
+) -> Result<(summary::Summary, [PathBuf; 3]), OutputError> {
+    let study = ctx.study;
     let pareto_path = dir.join("pareto.csv");
     let lead = |first: &str| {
         let mut h = vec![first.to_string()];
@@ -264,16 +291,7 @@ pub fn write_run(
     )?;
     let summary_path = dir.join("summary.json");
     write_json(&summary_path, &sum)?;
-    Ok((
-        sum,
-        vec![
-            dir.join("designs.csv"),
-            checks_path,
-            pareto_path,
-            best_path,
-            summary_path,
-        ],
-    ))
+    Ok((sum, [pareto_path, best_path, summary_path]))
 }
 
 #[cfg(test)]
