@@ -269,3 +269,26 @@ fn the_default_studys_route_cycles_match_the_1ms_reference() {
         assert_close(cycle, &m, &run, &r);
     }
 }
+
+/// Steeper grade ramps than Table 2's 2 %/s (a study's `max_rate_pct_s`), whose kinks leave
+/// the loop a sharper transient: the propagator's first step at a kink shortens where
+/// Simpson's rule would miss it (20 and 100 %/s at 1 s first steps gave 8.3e-4 and 3.8e-3 on
+/// the winding peak; now within 3.3e-4), and a gentler ramp at a higher speed.
+#[test]
+fn steep_grade_ramps_match_the_1ms_reference() {
+    let c = catalog();
+    let motor = c.get("emrax-268-mv-cc").unwrap();
+    let p = paper_params(motor);
+    for (rate, kmh) in [(20.0, 5.0), (100.0, 10.0), (5.0, 30.0)] {
+        let profile = RoadProfile::random(&RandomRoadSettings {
+            max_rate_pct_s: rate,
+            speed_kmh: kmh,
+            mission_s: 900.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let run = run_traction(&p, &profile, &traced()).unwrap();
+        let what = format!("{rate} %/s at {kmh} km/h");
+        assert_close(&what, motor, &run, &reference(&p, &profile));
+    }
+}

@@ -1055,7 +1055,11 @@ pub fn write_traction_trace_csv<W: std::io::Write>(
 mod tests {
     use super::*;
 
-    fn system(max_brake_force_n: f64, regen_cap_nm: f64, anti_windup: bool) -> TractionSystem {
+    pub(super) fn system(
+        max_brake_force_n: f64,
+        regen_cap_nm: f64,
+        anti_windup: bool,
+    ) -> TractionSystem {
         let veh = Vehicle::paper_sweeper();
         let gbx = Gearbox::paper_sweeper();
         let m_eq = equivalent_mass_kg(&veh, &gbx, 0.0922).unwrap();

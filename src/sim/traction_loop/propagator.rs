@@ -41,11 +41,13 @@
 //! kinks (a Table 2 grade ramp's start or end, propagated exactly up to it): the loop
 //! smooths a kink (the speed integrates it, the lag filters the torque), so Simpson's rule on
 //! these steps keeps the statistics of the test missions within 1.1e-4 of the 1 ms
-//! reference (`tests/sim_propagator.rs`; 0.1 % allowed). The trace, from which the DC energy and the
+//! reference. Where a kink is sharper (a steep ramp), Simpson's error on the torque's
+//! integral over the first step, against its exact value (the loop's rows of dy/ds = M·y
+//! integrate in closed form), moves that step down the ladder ([`SIMPSON_TOL`];
+//! `tests/sim_propagator.rs`, 0.1 % allowed). The trace, from which the DC energy and the
 //! winding temperature are computed, needs the short first step where a cycle's speed ramp
 //! ends (the torque falls within some 30 ms): 1/4 s first steps there gave +0.28 % DC
-//! energy (docs/performance.md). The
-//! peak torque and the largest speed error between two samples are located on the exact
+//! energy (docs/performance.md). The peak torque and the largest speed error between two samples are located on the exact
 //! solution (a root of their derivative by safeguarded Newton, from the vertex of the
 //! slope's linear interpolant) in each half of a step whose slope turns there, when the
 //! half's end tangents allow a value above the run's so far.
@@ -93,8 +95,10 @@ const RUNGS: usize = 5;
 /// linear grade's change of slope) and the loop was propagated exactly up to it: 1 s. The
 /// torque follows a kink smoothly (its slope changes by at most what the grade's rate
 /// allows), so no shorter sample is needed there: on the test missions the figures stay
-/// within 1.1e-4 of the 1 ms reference (docs/performance.md). After a fallback (the end of a
-/// speed ramp, a limit) and where the input jumps the ladder starts at [`FIRST_STEP_S`].
+/// within 1.1e-4 of the 1 ms reference (docs/performance.md). A kink too sharp for that (a
+/// steep ramp's start or end) is found by [`simpson_ok`] on the first step, which then moves
+/// down the ladder. After a fallback (the end of a speed ramp, a limit) and where the input
+/// jumps the ladder starts at [`FIRST_STEP_S`].
 const KINK_RUNG: usize = 3;
 /// The ladder's step lengths, s: [`FIRST_STEP_S`]·[`GROWTH`]^k.
 const LADDER_S: [f64; RUNGS] = [
@@ -129,6 +133,9 @@ struct Maps {
     terms: u32,
     /// The drag coefficient c_a = ½ρAc_d, N per (m/s)².
     c_a: f64,
+    /// The inverse of M's loop block (its rows and columns 0–2), if it is regular
+    /// ([`Maps::loop_integral`]).
+    loop_inv: Option<SMatrix<f64, 3, 3>>,
 }
 
 /// The entries of M's first three rows but its 1s: M·y is
@@ -215,7 +222,19 @@ impl Maps {
             }),
             terms: taylor_terms(&m),
             c_a,
+            loop_inv: m.fixed_view::<3, 3>(0, 0).into_owned().try_inverse(),
         }
+    }
+
+    /// ∫₀ʰ of the loop's states [y₀, y₁, y₂] over a step from `y0` to `y1`, exactly: the
+    /// loop's rows of dy/ds = M·y integrate to A·∫y = Δy − ∫(y₃, 0, 0) with A M's loop
+    /// block and y₃ the grade polynomial (its integral in closed form). `None` if A is
+    /// singular.
+    fn loop_integral(&self, y0: &V6, y1: &V6, h: f64) -> Option<nalgebra::Vector3<f64>> {
+        let inv = self.loop_inv.as_ref()?;
+        let input = h * (y0[3] + h * (0.5 * y0[4] + h / 6.0 * y0[5]));
+        let rhs = nalgebra::Vector3::new(y1[0] - y0[0] - input, y1[1] - y0[1], y1[2] - y0[2]);
+        Some(inv * rhs)
     }
 
     /// M·y, by M's sparsity.
@@ -627,7 +646,7 @@ fn exact_piece(
             RoadAngle::from_grade_pct(u0.grade_pct),
         ),
     };
-    let mut rung = first;
+    let (mut rung, mut first_step) = (first, true);
     while start.t < b {
         let last = b - start.t <= 1.5 * LADDER_S[rung];
         let (h, rung_maps) = if last {
@@ -638,6 +657,11 @@ fn exact_piece(
         let Some(step) = exact_step(run, maps, &start, (h, rung_maps), &stats.x_end) else {
             return start.t;
         };
+        if first_step && rung > 0 && !simpson_ok(maps, &step.y, h) {
+            // A kink too sharp for this first step: the ladder a rung shorter.
+            rung -= 1;
+            continue;
+        }
         let s = &step.sample;
         run.tally.on_step_with(&run.system, s, step.outputs);
         locate_extremes(run, maps, s, &step.y);
@@ -645,12 +669,36 @@ fn exact_piece(
         stats.steps += 1;
         // Inside the piece the input is continuous: the end's sample starts the next step.
         start = step.end;
+        first_step = false;
         rung = (rung + 1).min(RUNGS - 1);
         if last {
             break;
         }
     }
     b
+}
+
+/// The largest error of Simpson's rule for ∫T dt on the first step of a piece that starts
+/// at a kink, as a fraction of the step's length times the largest |T| at its samples.
+/// Table 2's kinks (ramps of at most 2 %/s) leave some 1e-3 on a 1 s step, and the errors of
+/// a ramp's start and end cancel in a mission's figures (within 1.1e-4 of the 1 ms
+/// reference); a steeper ramp's leave more and do not cancel as well: at 20 and 100 %/s
+/// 1 s first steps gave 8.3e-4 and 3.8e-3 on the winding peak of the trace. With this bound
+/// the first step shortens there (3.3e-4 and 2.8e-4) and 3 % of Table 2's first steps do
+/// (`tests/sim_propagator.rs`, docs/performance.md).
+const SIMPSON_TOL: f64 = 4e-3;
+
+/// Whether Simpson's rule on the samples `y` (start, midpoint, end) of a step of length `h`
+/// integrates the torque within [`SIMPSON_TOL`], against its exact integral
+/// ([`Maps::loop_integral`]): a check of a few operations on what the step computed.
+fn simpson_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
+    let Some(exact) = maps.loop_integral(&y[0], &y[2], h) else {
+        return true;
+    };
+    let t = [y[0][1], y[1][1], y[2][1]];
+    let simpson = h / 6.0 * (t[0] + 4.0 * t[1] + t[2]);
+    let scale = t.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (simpson - exact[1]).abs() <= SIMPSON_TOL * h * scale
 }
 
 /// The input and the grade term at one time of a step.
@@ -869,4 +917,85 @@ fn root(f: impl Fn(f64) -> (f64, f64, V6), h: f64, guess: f64, f0: f64) -> (f64,
         (fc, dc, yc) = f(c);
     }
     (c, yc)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The loop's exact integral over a step against composite Simpson on 4096 sub-steps of
+    /// the exact solution, motoring and regenerating, on a grade ramp and a parabola.
+    #[test]
+    fn loop_integral_matches_a_fine_quadrature_of_the_exact_solution() {
+        let system = super::super::tests::system(1e9, f64::INFINITY, true);
+        for (motoring, t0) in [(true, 220.0), (false, -80.0)] {
+            let maps = Maps::new(&system, motoring, 1.4);
+            let kp = system.controller.gains.kp;
+            let y0 = V6::new(
+                0.3 * kp * 0.01,
+                t0,
+                t0 + 4.0,
+                -kp * 0.6,
+                kp * 0.02,
+                -kp * 0.003,
+            );
+            let h = 3.7;
+            let y1 = maps.apply(h, &y0);
+            let exact = maps.loop_integral(&y0, &y1, h).unwrap();
+            let n = 4096;
+            let f = |k: usize| maps.apply(h * k as f64 / n as f64, &y0);
+            let mut fine = nalgebra::Vector3::zeros();
+            for k in 0..=n {
+                let w = if k == 0 || k == n {
+                    1.0
+                } else {
+                    [2.0, 4.0][k % 2]
+                };
+                let y = f(k);
+                fine += nalgebra::Vector3::new(y[0], y[1], y[2]) * w;
+            }
+            fine *= h / (3.0 * n as f64);
+            for r in 0..3 {
+                // The fine rule's own error on the lag's 10 ms mode is some 1e-8, relative.
+                let tol = 1e-7 * fine[r].abs().max(h * y0[r].abs()).max(1e-6);
+                assert!(
+                    (exact[r] - fine[r]).abs() <= tol,
+                    "motoring {motoring}: state {r}: {} vs {}",
+                    exact[r],
+                    fine[r]
+                );
+            }
+        }
+    }
+
+    /// A sharp kink is seen by [`simpson_ok`] on a 1 s step and not on a 1/64 s one; a
+    /// smooth stretch passes on 4 s.
+    #[test]
+    fn simpson_check_rejects_a_sharp_transient_and_passes_a_smooth_one() {
+        let system = super::super::tests::system(1e9, f64::INFINITY, true);
+        let maps = Maps::new(&system, true, 1.4);
+        let kp = system.controller.gains.kp;
+        // At equilibrium on a constant grade (the state that holds it), then a grade term
+        // that starts to ramp at 20 %/s-like rate: the loop's transient.
+        let q = -0.6;
+        let hold = |y: &V6| maps.apply(200.0, y);
+        let y_eq = (0..20).fold(V6::new(0.0, 200.0, 200.0, kp * q, 0.0, 0.0), |y, _| {
+            hold(&y)
+        });
+        let settled = V6::new(y_eq[0], y_eq[1], y_eq[2], kp * q, 0.0, 0.0);
+        let step = |y0: &V6, h: f64| [*y0, maps.apply(0.5 * h, y0), maps.apply(h, y0)];
+        assert!(
+            simpson_ok(&maps, &step(&settled, 4.0), 4.0),
+            "a settled loop"
+        );
+        let kink = V6::new(settled[0], settled[1], settled[2], kp * q, -kp * 2.0, 0.0);
+        assert!(
+            !simpson_ok(&maps, &step(&kink, 1.0), 1.0),
+            "a steep kink on 1 s"
+        );
+        assert!(
+            simpson_ok(&maps, &step(&kink, 1.0 / 64.0), 1.0 / 64.0),
+            "on 1/64 s"
+        );
+    }
 }
