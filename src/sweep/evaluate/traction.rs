@@ -226,10 +226,14 @@ fn shift(
         .simulate(&route, d.thermal.cold(), false, 0)
         .map_err(fail(Stage::Thermal))?;
     let winding = pass.peak_winding_c.min(d.thermal.params.limit_c);
+    // Each phase's energy in parallel, combined in phase order.
+    let energies: Vec<Result<_, Numerical>> = (phase_points.par_iter().zip(i.phases))
+        .map(|(points, p)| Ok(energy_j(d.losses, points, winding)?.scaled(f64::from(p.repeat))))
+        .collect();
     let mut energy = CycleEnergy::default();
     let mut phases = Vec::with_capacity(phase_points.len());
-    for (points, p) in phase_points.iter().zip(i.phases) {
-        let e = energy_j(d.losses, points, winding)?.scaled(f64::from(p.repeat));
+    for (e, p) in energies.into_iter().zip(i.phases) {
+        let e = e?;
         phases.push(PhaseEnergy {
             name: p.name.clone(),
             duration_s: p.duration_s(),
