@@ -344,15 +344,17 @@ pub fn sweep_into_cancellable(
     cancel: &AtomicBool,
 ) -> Result<SweepResult, JobError> {
     let drives = &ctx.study.drives;
-    let result = sweep::run_sweep(
+    // Each row is formatted by the worker that evaluated it; the sink only appends it.
+    let result = sweep::run_sweep_prepared(
         ctx,
         ids,
         sweep,
-        &mut |o| {
+        &|o| designs_csv::row_bytes(o, drives),
+        &mut |_, row| {
             if cancel.load(Ordering::Relaxed) {
                 return Err(SweepFailure::Cancelled);
             }
-            writer.write(o, drives).map_err(SweepFailure::Output)
+            writer.append(row).map_err(SweepFailure::Output)
         },
         on_progress,
     )

@@ -4,7 +4,7 @@
 //! temporary name and renamed when complete, so a crash never leaves a half-written file.
 
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::OutputError;
@@ -139,9 +139,22 @@ pub fn row(o: &Outcome, drives: &[DriveStudy]) -> Vec<String> {
     r
 }
 
+/// One row ([`row`]) as CSV bytes, line end included: what [`DesignsWriter::write_row`]
+/// appends. Formatting is most of a row's cost, so the sweep does it on its workers.
+///
+/// # Errors
+/// [`csv::Error`] if a field cannot be written.
+pub fn row_bytes(o: &Outcome, drives: &[DriveStudy]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::WriterBuilder::new()
+        .buffer_capacity(1024)
+        .from_writer(Vec::with_capacity(1024));
+    w.write_record(row(o, drives))?;
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
 /// A `designs.csv` being written.
 pub struct DesignsWriter {
-    csv: csv::Writer<BufWriter<File>>,
+    file: BufWriter<File>,
     tmp: PathBuf,
     path: PathBuf,
 }
@@ -160,13 +173,10 @@ fn csv_err(path: &Path, e: csv::Error) -> OutputError {
     }
 }
 
-/// The name a `designs.csv` has while it is being written (`designs.csv.partial`): complete
-/// rows are flushed as they come, so an interrupted run leaves every finished row there for
-/// `--resume`, and never a half-written `designs.csv`.
+/// The file a `designs.csv` at `path` is written to until it is complete:
+/// `designs.csv.partial` beside it. An interrupted run leaves it; a resumed run continues it.
 pub fn partial_path(path: &Path) -> PathBuf {
-    let mut name = path
-        .file_name()
-        .map_or_else(|| "designs.csv".into(), |n| n.to_os_string());
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
     name.push(".partial");
     path.with_file_name(name)
 }
@@ -181,14 +191,18 @@ impl DesignsWriter {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let tmp = partial_path(path);
         let file = File::create(&tmp).map_err(io(&tmp))?;
-        let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-        csv.write_record(header()).map_err(|e| csv_err(&tmp, e))?;
-        csv.flush().map_err(io(&tmp))?;
-        Ok(DesignsWriter {
-            csv,
+        let mut header_row = csv::Writer::from_writer(Vec::new());
+        header_row
+            .write_record(header())
+            .map_err(|e| csv_err(&tmp, e))?;
+        let bytes = (header_row.into_inner()).map_err(|e| csv_err(&tmp, e.into_error().into()))?;
+        let mut w = DesignsWriter {
+            file: BufWriter::new(file),
             tmp,
             path: path.to_path_buf(),
-        })
+        };
+        w.write_row(&bytes)?;
+        Ok(w)
     }
 
     /// Continues the partial file of `path` after its first `keep_bytes` bytes (the header and
@@ -202,11 +216,8 @@ impl DesignsWriter {
         file.set_len(keep_bytes).map_err(io(&tmp))?;
         let mut file = file;
         std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0)).map_err(io(&tmp))?;
-        let csv = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(BufWriter::new(file));
         Ok(DesignsWriter {
-            csv,
+            file: BufWriter::new(file),
             tmp,
             path: path.to_path_buf(),
         })
@@ -214,19 +225,27 @@ impl DesignsWriter {
 
     /// Appends one outcome and flushes it to the file.
     pub fn write(&mut self, o: &Outcome, drives: &[DriveStudy]) -> Result<(), OutputError> {
-        self.csv
-            .write_record(row(o, drives))
-            .map_err(|e| csv_err(&self.tmp, e))?;
-        self.csv.flush().map_err(io(&self.tmp))
+        self.append(row_bytes(o, drives))
+    }
+
+    /// Appends a row formatted by [`row_bytes`] and flushes it (or reports its formatting
+    /// error against this file).
+    pub fn append(&mut self, row: Result<Vec<u8>, csv::Error>) -> Result<(), OutputError> {
+        let bytes = row.map_err(|e| csv_err(&self.tmp, e))?;
+        self.write_row(&bytes)
+    }
+
+    /// Appends the bytes of complete rows and flushes them to the file (a killed run keeps
+    /// every row written before it).
+    fn write_row(&mut self, bytes: &[u8]) -> Result<(), OutputError> {
+        self.file.write_all(bytes).map_err(io(&self.tmp))?;
+        self.file.flush().map_err(io(&self.tmp))
     }
 
     /// Flushes, syncs and renames the file into place.
     pub fn finish(self) -> Result<(), OutputError> {
-        let DesignsWriter { csv, tmp, path } = self;
-        let buf = csv
-            .into_inner()
-            .map_err(|e| csv_err(&tmp, e.into_error().into()))?;
-        let file = buf.into_inner().map_err(|e| OutputError::Io {
+        let DesignsWriter { file, tmp, path } = self;
+        let file = file.into_inner().map_err(|e| OutputError::Io {
             path: tmp.display().to_string(),
             source: e.into_error(),
         })?;

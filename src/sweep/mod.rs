@@ -11,7 +11,7 @@ pub mod runner;
 pub mod space;
 
 pub use evaluate::{Context, Judged, Metrics, Numerical, Outcome, Stage};
-pub use runner::{Progress, run_blocks};
+pub use runner::{Progress, Work, run_blocks};
 pub use space::{DesignSpace, DesignSpec, Params};
 
 use crate::optim::pareto::{DIMS, Point, beats, order};
@@ -268,19 +268,39 @@ impl SweepResult {
 pub fn run_sweep<E: Send>(
     ctx: &Context<'_>,
     ids: std::ops::Range<usize>,
-    mut result: SweepResult,
+    result: SweepResult,
     sink: &mut (dyn FnMut(&Outcome) -> Result<(), E> + Send),
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<SweepResult, E> {
+    run_sweep_prepared(ctx, ids, result, &|_| (), &mut |o, ()| sink(o), on_progress)
+}
+
+/// [`run_sweep`] with `prepare` run on each outcome by the worker that evaluated it (in
+/// parallel, e.g. formatting its row) and its result handed to `sink` with the outcome.
+pub fn run_sweep_prepared<R: Send, E: Send>(
+    ctx: &Context<'_>,
+    ids: std::ops::Range<usize>,
+    mut result: SweepResult,
+    prepare: &(dyn Fn(&Outcome) -> R + Sync),
+    sink: &mut (dyn FnMut(&Outcome, R) -> Result<(), E> + Send),
+    on_progress: &(dyn Fn(Progress) + Sync),
+) -> Result<SweepResult, E> {
+    let work = Work {
+        eval: &|i| {
+            let o = ctx.evaluate(i);
+            let r = prepare(&o);
+            (o, r)
+        },
+        cost: &|i| ctx.expected_cost_us(i),
+        group: &|i| ctx.space.design_start(i),
+    };
     run_blocks(
-        ids.start,
-        ids.end.min(ctx.space.len()),
+        (ids.start, ids.end.min(ctx.space.len())),
         BLOCK_SIZE,
-        &|i| ctx.evaluate(i),
-        &|i| ctx.expected_cost_us(i),
-        &mut |_, o: Outcome| {
+        &work,
+        &mut |_, (o, r): (Outcome, R)| {
             result.add(ctx, &o);
-            sink(&o)
+            sink(&o, r)
         },
         on_progress,
     )?;

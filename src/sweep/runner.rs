@@ -34,19 +34,31 @@ impl Progress {
     }
 }
 
-/// Evaluates `eval(i)` for `i` in `start..total`, `block_size` at a time in parallel, and
-/// calls `sink(i, result)` in increasing `i`. `on_progress` is called (from worker threads)
-/// after each evaluation, with the work weighted by `cost(i)`. Stops at the first sink error.
+/// What [`run_blocks`] evaluates: `eval(i)` for each item, weighted by `cost(i)`; items with
+/// the same `group(i)` are consecutive and evaluated in order by one worker (a design's
+/// scenarios, which share its start-up and plateaus: evaluated apart, each worker would
+/// compute them again).
+pub struct Work<'w, T> {
+    /// The evaluation of item i.
+    pub eval: &'w (dyn Fn(usize) -> T + Sync),
+    /// Its expected cost (progress weights).
+    pub cost: &'w (dyn Fn(usize) -> u64 + Sync),
+    /// Its group.
+    pub group: &'w (dyn Fn(usize) -> usize + Sync),
+}
+
+/// Evaluates `work` for `i` in `start..total`, some `block_size` at a time in parallel (a
+/// block ends at the end of a group), and calls `sink(i, result)` in increasing `i`.
+/// `on_progress` is called (from worker threads) after each evaluation, with the work
+/// weighted by its cost. Stops at the first sink error.
 ///
 /// The sink of one block runs beside the evaluation of the next (`rayon::join`): a worker
 /// that writes rows is not a worker that waits, and the other workers steal the block's
 /// designs meanwhile. At most two blocks are held at a time.
 pub fn run_blocks<T, E>(
-    start: usize,
-    total: usize,
+    (start, total): (usize, usize),
     block_size: usize,
-    eval: &(dyn Fn(usize) -> T + Sync),
-    cost: &(dyn Fn(usize) -> u64 + Sync),
+    work: &Work<'_, T>,
     sink: &mut (dyn FnMut(usize, T) -> Result<(), E> + Send),
     on_progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<(), E>
@@ -54,34 +66,47 @@ where
     T: Send,
     E: Send,
 {
+    let Work { eval, cost, group } = *work;
     let block_size = block_size.max(1);
     let done = AtomicUsize::new(start);
     let work_total: u64 = (0..total).map(cost).sum();
     let at_start = (start, (0..start.min(total)).map(cost).sum());
-    let work = AtomicU64::new(at_start.1);
+    let work_done = AtomicU64::new(at_start.1);
+    let one = |i: usize| {
+        let r = eval(i);
+        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
+        let w = work_done.fetch_add(cost(i), Ordering::Relaxed) + cost(i);
+        on_progress(Progress {
+            done: d,
+            total,
+            work_done: w,
+            work_total,
+            at_start,
+        });
+        r
+    };
     let evaluate = |lo: usize, hi: usize| -> Vec<T> {
-        (lo..hi)
+        let firsts: Vec<usize> = (lo..hi)
+            .filter(|&i| i == lo || group(i) != group(i - 1))
+            .collect();
+        let groups: Vec<Vec<T>> = (0..firsts.len())
             .into_par_iter()
-            .map(|i| {
-                let r = eval(i);
-                let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-                let w = work.fetch_add(cost(i), Ordering::Relaxed) + cost(i);
-                on_progress(Progress {
-                    done: d,
-                    total,
-                    work_done: w,
-                    work_total,
-                    at_start,
-                });
-                r
+            .map(|k| {
+                (firsts[k]..firsts.get(k + 1).copied().unwrap_or(hi))
+                    .map(one)
+                    .collect()
             })
-            .collect()
+            .collect();
+        groups.into_iter().flatten().collect()
     };
     // The block evaluated last, waiting for the sink: (its first design, its results).
     let mut pending: (usize, Vec<T>) = (start, Vec::new());
     let mut lo = start;
     while lo < total || !pending.1.is_empty() {
-        let hi = (lo + block_size).min(total);
+        let mut hi = (lo + block_size).min(total);
+        while hi < total && group(hi) == group(hi - 1) {
+            hi += 1;
+        }
         let (first, block) = std::mem::take(&mut pending);
         let (sunk, next) = rayon::join(
             || (block.into_iter().enumerate()).try_for_each(|(k, r)| sink(first + k, r)),
@@ -98,19 +123,22 @@ where
 mod tests {
     use super::*;
 
-    fn collect(threads: usize, block: usize) -> Vec<(usize, u64)> {
+    fn collect(threads: usize, block: usize, group: usize) -> Vec<(usize, u64)> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         let mut out = Vec::new();
+        let work = Work {
+            eval: &|i| (i as u64).wrapping_mul(2654435761) % 1009,
+            cost: &|_| 1,
+            group: &|i| i / group,
+        };
         pool.install(|| {
             run_blocks::<u64, ()>(
-                0,
-                1000,
+                (0, 1000),
                 block,
-                &|i| (i as u64).wrapping_mul(2654435761) % 1009,
-                &|_| 1,
+                &work,
                 &mut |i, r| {
                     out.push((i, r));
                     Ok(())
@@ -123,24 +151,65 @@ mod tests {
     }
 
     #[test]
-    fn results_arrive_in_order_for_any_thread_count_and_block() {
-        let one = collect(1, 7);
+    fn results_arrive_in_order_for_any_thread_count_block_and_group() {
+        let one = collect(1, 7, 1);
         assert_eq!(one.len(), 1000);
         assert!(one.iter().enumerate().all(|(k, (i, _))| k == *i));
-        assert_eq!(one, collect(2, 7));
-        assert_eq!(one, collect(2, 1000));
-        assert_eq!(one, collect(2, 1));
+        for (threads, block, group) in [(2, 7, 1), (2, 1000, 1), (2, 1, 1), (2, 7, 50), (2, 64, 3)]
+        {
+            assert_eq!(
+                one,
+                collect(threads, block, group),
+                "{threads} {block} {group}"
+            );
+        }
+    }
+
+    /// A group's items are evaluated in order by one worker, in one block.
+    #[test]
+    fn a_group_is_evaluated_in_order_by_one_worker() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let seen = std::sync::Mutex::new(Vec::new());
+        let eval = |i: usize| {
+            seen.lock()
+                .unwrap()
+                .push((i, rayon::current_thread_index()));
+            i
+        };
+        let work = Work {
+            eval: &eval,
+            cost: &|_| 1,
+            group: &|i| i / 50,
+        };
+        pool.install(|| run_blocks::<usize, ()>((0, 500), 64, &work, &mut |_, _| Ok(()), &|_| {}))
+            .unwrap();
+        let seen = seen.into_inner().unwrap();
+        for g in 0..10 {
+            let items: Vec<_> = seen.iter().filter(|(i, _)| i / 50 == g).collect();
+            assert!(
+                items
+                    .windows(2)
+                    .all(|w| w[0].0 + 1 == w[1].0 && w[0].1 == w[1].1),
+                "group {g}"
+            );
+        }
     }
 
     #[test]
     fn a_sink_error_stops_the_run() {
         let mut seen = 0;
+        let work = Work {
+            eval: &|i| i,
+            cost: &|_| 1,
+            group: &|i| i,
+        };
         let r = run_blocks(
-            0,
-            100,
+            (0, 100),
             10,
-            &|i| i,
-            &|_| 1,
+            &work,
             &mut |i, _| {
                 seen += 1;
                 if i == 25 { Err("stop") } else { Ok(()) }
@@ -157,7 +226,12 @@ mod tests {
         let max_work = AtomicU64::new(0);
         // Design i costs i + 1: the 5 skipped ones 15, all 50 of them 1275.
         let cost = |i: usize| i as u64 + 1;
-        run_blocks::<usize, ()>(5, 50, 8, &|i| i, &cost, &mut |_, _| Ok(()), &|p| {
+        let work = Work {
+            eval: &|i| i,
+            cost: &cost,
+            group: &|i| i,
+        };
+        run_blocks::<usize, ()>((5, 50), 8, &work, &mut |_, _| Ok(()), &|p| {
             max.fetch_max(p.done, Ordering::Relaxed);
             max_work.fetch_max(p.work_done, Ordering::Relaxed);
             assert_eq!((p.total, p.work_total, p.at_start), (50, 1275, (5, 15)));

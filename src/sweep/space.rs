@@ -245,6 +245,18 @@ impl DesignSpace {
         })
     }
 
+    /// The first row of the design row `id` belongs to (`id` itself where a design has one
+    /// scenario); `id` for an id outside the space.
+    pub fn design_start(&self, id: usize) -> usize {
+        match self.get(id) {
+            Some(spec) => {
+                let k = id - self.starts[spec.drive];
+                id - k % self.drives[spec.drive].scenarios().max(1)
+            }
+            None => id,
+        }
+    }
+
     /// The design (motor × parameters, over its scenarios) a row belongs to: rows of one
     /// design have consecutive ids and the same key.
     pub fn design_of(&self, id: usize) -> Option<(usize, usize)> {
