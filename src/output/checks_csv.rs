@@ -16,10 +16,10 @@ use crate::study::DriveStudy;
 use crate::sweep::{Context, Outcome};
 
 /// Rows of `designs.csv` read and held at a time.
-const CHUNK_ROWS: usize = 4096;
+const CHUNK_ROWS: usize = 1024;
 
 /// Rows of a chunk written to bytes by one task.
-const PART_ROWS: usize = 256;
+const PART_ROWS: usize = 128;
 
 /// The header of `checks.csv`.
 pub const HEADER: [&str; 8] = [
