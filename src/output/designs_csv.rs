@@ -139,7 +139,7 @@ pub fn row(o: &Outcome, drives: &[DriveStudy]) -> Vec<String> {
     r
 }
 
-/// One row ([`row`]) as CSV bytes, line end included: what [`DesignsWriter::write_row`]
+/// One row ([`row`]) as CSV bytes, line end included: what [`DesignsWriter::append`]
 /// appends. Formatting is most of a row's cost, so the sweep does it on its workers.
 ///
 /// # Errors

@@ -47,8 +47,8 @@
 //! `tests/sim_propagator.rs`, 0.1 % allowed). The trace, from which the DC energy and the
 //! winding temperature are computed, needs the short first step where a cycle's speed ramp
 //! ends (the torque falls within some 30 ms): 1/4 s first steps there gave +0.28 % DC
-//! energy (docs/performance.md). The peak torque and the largest speed error between two samples are located on the exact
-//! solution (a root of their derivative by safeguarded Newton, from the vertex of the
+//! energy (docs/performance.md). The peak torque and the largest speed error between two
+//! samples are located on the exact solution (a root of their derivative by safeguarded Newton, from the vertex of the
 //! slope's linear interpolant) in each half of a step whose slope turns there, when the
 //! half's end tangents allow a value above the run's so far.
 //!
@@ -93,9 +93,10 @@ const GROWTH: f64 = 4.0;
 const RUNGS: usize = 5;
 /// The ladder's rung of the first step at a breakpoint where the input only kinks (a
 /// linear grade's change of slope) and the loop was propagated exactly up to it: 1 s. The
-/// torque follows a kink smoothly (its slope changes by at most what the grade's rate
-/// allows), so no shorter sample is needed there: on the test missions the figures stay
-/// within 1.1e-4 of the 1 ms reference (docs/performance.md). A kink too sharp for that (a
+/// torque's transient at a kink of Table 2 (about 1 N·m for some 0.3 s) costs Simpson's rule
+/// on such a step some 1e-3 of its ∫T, of opposite sign at a ramp's start and end, so the
+/// test missions' figures stay within 1.1e-4 of the 1 ms reference (docs/performance.md,
+/// "Steep kinks"). A kink too sharp for that (a
 /// steep ramp's start or end) is found by [`simpson_ok`] on the first step, which then moves
 /// down the ladder. After a fallback (the end of a speed ramp, a limit) and where the input
 /// jumps the ladder starts at [`FIRST_STEP_S`].
@@ -690,7 +691,8 @@ const SIMPSON_TOL: f64 = 4e-3;
 
 /// Whether Simpson's rule on the samples `y` (start, midpoint, end) of a step of length `h`
 /// integrates the torque within [`SIMPSON_TOL`], against its exact integral
-/// ([`Maps::loop_integral`]): a check of a few operations on what the step computed.
+/// ([`Maps::loop_integral`]): a check of a few operations on what the step computed. A loop
+/// whose block is singular (no integral action) is not checked: the ladder as before.
 fn simpson_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
     let Some(exact) = maps.loop_integral(&y[0], &y[2], h) else {
         return true;
