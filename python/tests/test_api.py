@@ -217,17 +217,23 @@ def test_an_error_in_the_progress_callback_stops_the_run():
 
 def test_ctrl_c_stops_the_sweep_and_leaves_nothing(tmp_path):
     """SIGINT during the default study's sweep: KeyboardInterrupt within seconds, and no
-    folder or file left in the temporary folder."""
+    folder or file left in the temporary folder. The signal is sent when the first progress
+    call says the sweep runs (the whole run takes under 2 s on 2 cores: a fixed delay would
+    race it)."""
     tmp = tmp_path / "tmp"
     tmp.mkdir()
     code = textwrap.dedent(
         """
         import sys, time, motorsizer as ms
         s = ms.Study.load("studies/sweeper.toml")
-        print("started", flush=True)
-        t = time.monotonic()
+        t = None
+        def sweeping(done, total):
+            global t
+            if t is None:
+                t = time.monotonic()
+                print("sweeping", flush=True)
         try:
-            ms.run(s, progress=False)
+            ms.run(s, progress=sweeping)
             print("finished", flush=True)
         except KeyboardInterrupt:
             print(f"interrupted after {time.monotonic() - t:.2f} s", flush=True)
@@ -237,8 +243,7 @@ def test_ctrl_c_stops_the_sweep_and_leaves_nothing(tmp_path):
     p = subprocess.Popen(
         [sys.executable, "-c", code], cwd=REPO, env=env, stdout=subprocess.PIPE, text=True
     )
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(1.5)
+    assert p.stdout.readline().strip() == "sweeping"
     sent = time.monotonic()
     p.send_signal(signal.SIGINT)
     out, _ = p.communicate(timeout=60)
