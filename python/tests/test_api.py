@@ -219,12 +219,14 @@ def test_ctrl_c_stops_the_sweep_and_leaves_nothing(tmp_path):
     """SIGINT during the default study's sweep: KeyboardInterrupt within seconds, and no
     folder or file left in the temporary folder. The signal is sent when the first progress
     call says the sweep runs (the whole run takes under 2 s on 2 cores: a fixed delay would
-    race it)."""
+    race it). The child restores Python's own SIGINT handler: a child of a shell's background
+    job inherits SIGINT ignored, and Python then installs none."""
     tmp = tmp_path / "tmp"
     tmp.mkdir()
     code = textwrap.dedent(
         """
-        import sys, time, motorsizer as ms
+        import signal, sys, time, motorsizer as ms
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         s = ms.Study.load("studies/sweeper.toml")
         t = None
         def sweeping(done, total):
