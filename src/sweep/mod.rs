@@ -21,11 +21,11 @@ pub type Objectives = [f64; DIMS];
 
 /// Designs evaluated per parallel block (at least; a block ends at the end of a design's
 /// scenarios): large enough to keep every core busy, small enough that memory does not grow
-/// with the sweep. The default study's few hundred traction rows, a few dozen of them
-/// simulated at some 11 ms each, fill two blocks rather than seven: each block's tail (one
-/// design's serial thermal and energy) idles the other cores (1 → 2 threads 1.83× at 64,
-/// 1.86× at 256, median of five alternating rounds, docs/performance.md).
-pub const BLOCK_SIZE: usize = 256;
+/// with the sweep and that rows reach the file (and a killed run keeps them) soon after
+/// they are evaluated. 256 gave 1 → 2 threads 1.86× against 1.83× on the default study
+/// (the traction rows' block tails, docs/performance.md) but wrote a small study's first
+/// rows only at its end (`tests/resume.rs` could not kill its run mid-sweep).
+pub const BLOCK_SIZE: usize = 64;
 
 /// Counts of one drive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
