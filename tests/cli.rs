@@ -493,50 +493,44 @@ fn simulate_runs_a_traction_design_on_any_cycle_file() {
     );
 }
 
-/// Piped (not a terminal), a run prints progress lines to standard error: designs done, the
-/// share of the expected work and the time left; a bad interval is bad input.
+/// A piped run of the small study into the folder `out` with `extra` arguments: its
+/// standard error and its progress lines.
+fn piped_progress(out: &Path, extra: &[&str]) -> (String, Vec<String>) {
+    let mut args = vec![
+        "run",
+        "tests/data/studies/small.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ];
+    args.extend_from_slice(extra);
+    let o = motorsizer(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    let lines = (err.lines())
+        .filter(|l| l.starts_with("progress: "))
+        .map(String::from)
+        .collect();
+    (err, lines)
+}
+
 #[test]
 fn a_short_piped_run_still_prints_its_last_progress_line() {
     // Shorter than the 10 s between lines (on any machine but a stalled one): the last line
     // is printed all the same, with the time taken.
     let out = scratch("progress-short");
-    let o = motorsizer(&[
-        "run",
-        "tests/data/studies/small.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--force",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let err = String::from_utf8_lossy(&o.stderr);
-    let lines: Vec<&str> = err
-        .lines()
-        .filter(|l| l.starts_with("progress: "))
-        .collect();
+    let (err, lines) = piped_progress(&out, &[]);
     let last = lines.last().expect("a progress line");
     assert!(last.contains(" designs/s, swept in "), "{err}");
+    let _ = std::fs::remove_dir_all(&out);
 }
 
+/// Piped (not a terminal), a run prints progress lines to standard error: designs done, the
+/// share of the expected work and the time left; a bad interval is bad input.
 #[test]
 fn a_piped_run_prints_progress_lines_weighted_by_expected_work() {
     let out = scratch("progress");
-    let o = motorsizer(&[
-        "run",
-        "tests/data/studies/small.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--force",
-        "--jobs",
-        "1",
-        "--progress-every-s",
-        "0",
-    ]);
-    assert!(o.status.success(), "{}", text(&o));
-    let err = String::from_utf8_lossy(&o.stderr);
-    let lines: Vec<&str> = err
-        .lines()
-        .filter(|l| l.starts_with("progress: "))
-        .collect();
+    let (err, lines) = piped_progress(&out, &["--jobs", "1", "--progress-every-s", "0"]);
     assert!(lines.len() > 10, "{err}");
     let (last, during) = lines.split_last().unwrap();
     for l in during {
@@ -556,7 +550,7 @@ fn a_piped_run_prints_progress_lines_weighted_by_expected_work() {
         l[a..a + l[a..].find(" %").unwrap()].parse().unwrap()
     };
     assert!(
-        lines.windows(2).all(|w| share(w[0]) <= share(w[1])),
+        lines.windows(2).all(|w| share(&w[0]) <= share(&w[1])),
         "{lines:?}"
     );
     for bad in ["-1", "nan", "inf"] {
