@@ -37,20 +37,24 @@
 //! solution: a ladder of steps 1/64, 1/16, 1/4, 1 and 4 s (growing fourfold to 4 s; the last
 //! step of a piece up to 1.5 times longer than its rung). A piece starts on the ladder's
 //! first rung after a fallback (the end of a speed ramp, a limit) or where the input jumps
-//! (a held grade's step), and on the 1 s rung at a breakpoint where the road load only
-//! kinks (a Table 2 grade ramp's start or end, propagated exactly up to it): the loop
-//! smooths a kink (the speed integrates it, the lag filters the torque), so Simpson's rule on
-//! these steps keeps the statistics of the test missions within 1.1e-4 of the 1 ms
-//! reference. Where a kink is sharper (a steep ramp), Simpson's error on the torque's
-//! integral over the first step, against its exact value (the loop's rows of dy/ds = M·y
-//! integrate in closed form), moves that step down the ladder ([`SIMPSON_TOL`];
-//! `tests/sim_propagator.rs`, 0.1 % allowed). The trace, from which the DC energy and the
+//! (a held grade's step), and on the 4 s rung at a breakpoint where the road load only
+//! kinks (a Table 2 grade ramp's start or end, propagated exactly up to it), so that a
+//! Table 2 piece (at most 5 s) is one step. The trace, which the energy, loss and thermal
+//! checks read as straight lines between its samples (the steps' ends), misses a kink's
+//! transient on such a step; where the area it misses exceeds [`TRACE_TOL_S`] times |T| (a
+//! steep ramp's kink), the first step moves down the ladder. That area is linear in the
+//! step's start, so it is one product of six per rung, checked before the step is taken
+//! ([`Maps::kink`]); a piece's last step of another length is checked again on its exact
+//! integral (the loop's rows of dy/ds = M·y integrate in closed form). The statistics'
+//! Simpson's rule on such steps keeps the test missions within 3.4e-4 of the 1 ms reference
+//! (`tests/sim_propagator.rs`, 0.1 % allowed; docs/performance.md). The trace, from which the DC energy and the
 //! winding temperature are computed, needs the short first step where a cycle's speed ramp
 //! ends (the torque falls within some 30 ms): 1/4 s first steps there gave +0.28 % DC
 //! energy (docs/performance.md). The peak torque and the largest speed error between two
-//! samples are located on the exact solution (a root of their derivative by safeguarded Newton, from the vertex of the
-//! slope's linear interpolant) in each half of a step whose slope turns there, when the
-//! half's end tangents allow a value above the run's so far.
+//! samples are located on the exact solution (a root of their derivative by safeguarded
+//! Newton, from the root of the slope's cubic Hermite interpolant on the half's ends) in
+//! each half of a step whose slope turns there, when the half's end tangents allow a value
+//! above the run's so far.
 //!
 //! *Events and fallback.* A step is kept only if its midpoint and end are still in the mode
 //! (with a relative margin [`EDGE`]) and the drag error is below [`DRAG_TOL_N`]; otherwise
@@ -92,15 +96,13 @@ const GROWTH: f64 = 4.0;
 /// [`GROWTH`]), whose half-step maps each table holds whole.
 const RUNGS: usize = 5;
 /// The ladder's rung of the first step at a breakpoint where the input only kinks (a
-/// linear grade's change of slope) and the loop was propagated exactly up to it: 1 s. The
-/// torque's transient at a kink of Table 2 (about 1 N·m for some 0.3 s) costs Simpson's rule
-/// on such a step some 1e-3 of its ∫T, of opposite sign at a ramp's start and end, so the
-/// test missions' figures stay within 1.1e-4 of the 1 ms reference (docs/performance.md,
-/// "Steep kinks"). A kink too sharp for that (a
-/// steep ramp's start or end) is found by [`simpson_ok`] on the first step, which then moves
-/// down the ladder. After a fallback (the end of a speed ramp, a limit) and where the input
-/// jumps the ladder starts at [`FIRST_STEP_S`].
-const KINK_RUNG: usize = 3;
+/// linear grade's change of slope) and the loop was propagated exactly up to it: 4 s, so a
+/// Table 2 piece is one step. The torque's transient at a Table 2 kink (about 1 N·m for
+/// some 0.3 s) is then missed by the trace's straight line, and nearly as much on a 1 s
+/// step; a kink whose missed area exceeds [`TRACE_TOL_S`] (a steep ramp's start or end)
+/// starts lower on the ladder ([`Maps::shorter_rung`]). After a fallback (the end of a
+/// speed ramp, a limit) and where the input jumps the ladder starts at [`FIRST_STEP_S`].
+const KINK_RUNG: usize = 4;
 /// The ladder's step lengths, s: [`FIRST_STEP_S`]·[`GROWTH`]^k.
 const LADDER_S: [f64; RUNGS] = [
     FIRST_STEP_S,
@@ -122,6 +124,8 @@ const MAX_TABLES: usize = 16;
 struct Maps {
     motoring: bool,
     v_ref: f64,
+    /// 1/K_p, s²/m per N·m… (the speed's unit over the torque's: [`unpack`]).
+    inv_kp: f64,
     /// The entries of M's first three rows but its 1s ([`Maps::m_times`]).
     rows: Rows,
     /// e^{M·d·BASE_S·16^j} at [j][d − 1].
@@ -137,6 +141,10 @@ struct Maps {
     /// The inverse of M's loop block (its rows and columns 0–2), if it is regular
     /// ([`Maps::loop_integral`]).
     loop_inv: Option<SMatrix<f64, 3, 3>>,
+    /// The trapezoid's error on ∫T over a step of the ladder's rung k from y₀ is
+    /// `kink[k]·y₀` (linear in y₀: the trapezoid and the exact integral both are), if the
+    /// loop block is regular ([`trace_ok`]).
+    kink: Option<[V6; RUNGS]>,
 }
 
 /// The entries of M's first three rows but its 1s: M·y is
@@ -212,9 +220,10 @@ impl Maps {
         m[(3, 4)] = 1.0;
         m[(4, 5)] = 1.0;
         let e = digit_maps(&m);
-        Maps {
+        let mut maps = Maps {
             motoring,
             v_ref,
+            inv_kp: 1.0 / g.kp,
             rows,
             halves: std::array::from_fn(|k| digit_product(&e, 0.5 * LADDER_S[k])),
             fulls: std::array::from_fn(|k| digit_product(&e, LADDER_S[k])),
@@ -224,7 +233,47 @@ impl Maps {
             terms: taylor_terms(&m),
             c_a,
             loop_inv: m.fixed_view::<3, 3>(0, 0).into_owned().try_inverse(),
+            kink: None,
+        };
+        maps.kink = maps.kink_functionals();
+        maps
+    }
+
+    /// The trapezoid's error functionals of the ladder's steps ([`Maps::kink`]), from the
+    /// six unit states; `None` if the loop block is singular.
+    fn kink_functionals(&self) -> Option<[V6; RUNGS]> {
+        let mut out = [V6::zeros(); RUNGS];
+        for (k, w) in out.iter_mut().enumerate() {
+            let h = LADDER_S[k];
+            for i in 0..6 {
+                let unit = V6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
+                let end = self.fulls[k].apply(&unit);
+                let exact = self.loop_integral(&unit, &end, h)?;
+                w[i] = 0.5 * h * (unit[1] + end[1]) - exact[1];
+            }
         }
+        Some(out)
+    }
+
+    /// Whether the trapezoid on the ends of the ladder's step of rung `k` from `y0`
+    /// integrates the torque within [`TRACE_TOL_S`] of its exact integral (times the larger
+    /// |T| at the ends), before the step is taken: two products of six. Unchecked (true) if
+    /// the loop block is singular.
+    fn ladder_trace_ok(&self, y0: &V6, k: usize) -> bool {
+        let Some(kink) = self.kink.as_ref() else {
+            return true;
+        };
+        let t1 = self.fulls[k].top.row(1).transpose().dot(y0);
+        kink[k].dot(y0).abs() <= TRACE_TOL_S * y0[1].abs().max(t1.abs())
+    }
+
+    /// The longest rung below `from` whose ladder step from `y0` passes
+    /// [`Maps::ladder_trace_ok`] (the grade term's fit of `y0` for all), else 0.
+    fn shorter_rung(&self, y0: &V6, from: usize) -> usize {
+        (1..from)
+            .rev()
+            .find(|&k| self.ladder_trace_ok(y0, k))
+            .unwrap_or(0)
     }
 
     /// ∫₀ʰ of the loop's states [y₀, y₁, y₂] over a step from `y0` to `y1`, exactly: the
@@ -428,9 +477,10 @@ fn interior_outputs(
     ok.then(|| system.outputs_on(t, x, u, lim, angle))
 }
 
-/// The state [v, T, z] of `y` about `v_ref`.
-fn unpack(y: &V6, v_ref: f64, kp: f64) -> [f64; 3] {
-    [v_ref + y[0] / kp, y[1], y[2]]
+/// The state [v, T, z] of `y` about the reference of `maps`.
+#[inline(always)]
+fn unpack(y: &V6, maps: &Maps) -> [f64; 3] {
+    [maps.v_ref + y[0] * maps.inv_kp, y[1], y[2]]
 }
 
 /// Drives `run` from its start to its end: exact steps wherever the loop is in an interior
@@ -655,12 +705,19 @@ fn exact_piece(
         } else {
             (LADDER_S[rung], Some(rung))
         };
-        let Some(step) = exact_step(run, maps, &start, (h, rung_maps), &stats.x_end) else {
+        let p = step_start(run, maps, &start, h, &stats.x_end);
+        if first_step && rung > 0 && !maps.ladder_trace_ok(&p.y0, rung) {
+            // A kink too sharp for this first step (a piece's last step too: its
+            // transient's missed area is nearly the rung's): the longest shorter rung whose
+            // trapezoid passes from this start (checked again on its own start).
+            rung = maps.shorter_rung(&p.y0, rung);
+            continue;
+        }
+        let Some(step) = exact_step(run, maps, &start, &p, rung_maps, &stats.x_end) else {
             return start.t;
         };
-        if first_step && rung > 0 && !simpson_ok(maps, &step.y, h) {
-            // A kink too sharp for this first step: the ladder a rung shorter.
-            rung -= 1;
+        if first_step && rung > 0 && rung_maps.is_none() && !trace_ok(maps, &step.y, h) {
+            rung = maps.shorter_rung(&p.y0, rung);
             continue;
         }
         let s = &step.sample;
@@ -679,28 +736,31 @@ fn exact_piece(
     b
 }
 
-/// The largest error of Simpson's rule for ∫T dt on the first step of a piece that starts
-/// at a kink, as a fraction of the step's length times the largest |T| at its samples.
-/// Table 2's kinks (ramps of at most 2 %/s) leave some 1e-3 on a 1 s step, and the errors of
-/// a ramp's start and end cancel in a mission's figures (within 1.1e-4 of the 1 ms
-/// reference); a steeper ramp's leave more and do not cancel as well: at 20 and 100 %/s
-/// 1 s first steps gave 8.3e-4 and 3.8e-3 on the winding peak of the trace. With this bound
-/// the first step shortens there (3.3e-4 and 2.8e-4) and 3 % of Table 2's first steps do
-/// (`tests/sim_propagator.rs`, docs/performance.md).
-const SIMPSON_TOL: f64 = 4e-3;
+/// The largest error of the trace's trapezoid on ∫T dt over the first step of a piece that
+/// starts at a kink, s times the largest |T| at the step's samples: the torque's area that
+/// the trace's straight line between the step's ends misses (the energy, loss and thermal
+/// checks read the trace so). A kink's transient (about 1 N·m for some 0.3 s on Table 2)
+/// leaves nearly the same area on any step longer than it, so the bound is absolute, not
+/// per second of step: 4e-3 s is the area Simpson's rule was allowed on a 1 s first step
+/// before (`SIMPSON_TOL`, 4e-3 of the step), now on a 4 s one. Worst of peak, RMS, shaft,
+/// wheel and trace DC energy and winding peak against the 1 ms reference on six missions
+/// per road: 3.9e-4 (20 %/s: 3.5e-4, 100 %/s: 7.9e-5; the 1 s first steps checked by
+/// Simpson's rule gave 6.1e-4), with 21 % fewer steps on Table 2 (docs/performance.md).
+const TRACE_TOL_S: f64 = 4e-3;
 
-/// Whether Simpson's rule on the samples `y` (start, midpoint, end) of a step of length `h`
-/// integrates the torque within [`SIMPSON_TOL`], against its exact integral
-/// ([`Maps::loop_integral`]): a check of a few operations on what the step computed. A loop
-/// whose block is singular (no integral action) is not checked: the ladder as before.
-fn simpson_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
+/// Whether the trapezoid on the ends of the step `y` (start, midpoint, end) of length `h`
+/// (a piece's last step, not of the ladder) integrates the torque within [`TRACE_TOL_S`] of
+/// its exact integral ([`Maps::loop_integral`]). A loop whose block is singular (no
+/// integral action) is not checked: the ladder as it is.
+fn trace_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
     let Some(exact) = maps.loop_integral(&y[0], &y[2], h) else {
         return true;
     };
-    let t = [y[0][1], y[1][1], y[2][1]];
-    let simpson = h / 6.0 * (t[0] + 4.0 * t[1] + t[2]);
-    let scale = t.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (simpson - exact[1]).abs() <= SIMPSON_TOL * h * scale
+    let error = 0.5 * h * (y[0][1] + y[2][1]) - exact[1];
+    let scale = [y[0][1], y[1][1], y[2][1]]
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    error.abs() <= TRACE_TOL_S * scale
 }
 
 /// The input and the grade term at one time of a step.
@@ -719,55 +779,86 @@ fn grade_term(system: &TractionSystem, v_ref: f64, angle: RoadAngle) -> f64 {
     -system.road.at(v_ref, angle, 0.0, 1.0).total_n() * system.inv_m_eq
 }
 
-/// One exact step of length `h` from `start` (state `x`): its sample, its augmented start
-/// and end, its midpoint and end outputs and its end's sample; `None` if its midpoint or end
-/// leaves the interior mode or the drag bound. `rung` is the ladder's rung of the step, whose
-/// maps the table holds whole; else the step is the tables' product.
-fn exact_step(
-    run: &mut Run,
-    maps: &Maps,
-    start: &Sample,
-    (h, rung): (f64, Option<usize>),
-    x: &[f64; 3],
-) -> Option<ExactStep> {
+/// A step of length `h` from `start` (state `x`) before it is taken: the inputs at its
+/// midpoint and end and its augmented start y₀ (the grade term's quadratic through the
+/// step's start, midpoint and end).
+struct StepStart {
+    h: f64,
+    um: RoadPoint,
+    u1: RoadPoint,
+    angles: [RoadAngle; 2],
+    q1: f64,
+    y0: V6,
+}
+
+/// The [`StepStart`] of a step of length `h` from `start`, state `x`.
+fn step_start(run: &mut Run, maps: &Maps, start: &Sample, h: f64, x: &[f64; 3]) -> StepStart {
     let (t, q0) = (start.t, start.q);
-    let (tm, t1) = (t + 0.5 * h, t + h);
-    let um = run.road.value_at(tm, false);
-    let u1 = run.road.value_at(t1, true);
+    let um = run.road.value_at(t + 0.5 * h, false);
+    let u1 = run.road.value_at(t + h, true);
     let (sys, v_ref) = (&run.system, maps.v_ref);
     let kp = sys.controller.gains.kp;
-    let [am, a1] = [&um, &u1].map(|u| RoadAngle::from_grade_pct(u.grade_pct));
-    let (qm, q1) = (grade_term(sys, v_ref, am), grade_term(sys, v_ref, a1));
+    let angles = [&um, &u1].map(|u| RoadAngle::from_grade_pct(u.grade_pct));
+    let (qm, q1) = (
+        grade_term(sys, v_ref, angles[0]),
+        grade_term(sys, v_ref, angles[1]),
+    );
+    let inv_h = 1.0 / h;
     let y0 = V6::new(
         kp * (x[0] - v_ref),
         x[1],
         x[2],
         kp * q0,
-        kp * (4.0 * qm - 3.0 * q0 - q1) / h,
-        kp * 4.0 * (q0 - 2.0 * qm + q1) / (h * h),
+        kp * (4.0 * qm - 3.0 * q0 - q1) * inv_h,
+        kp * 4.0 * (q0 - 2.0 * qm + q1) * inv_h * inv_h,
     );
+    StepStart {
+        h,
+        um,
+        u1,
+        angles,
+        q1,
+        y0,
+    }
+}
+
+/// The exact step `p` from `start` (state `x`): its sample, its augmented start and end,
+/// its midpoint and end outputs and its end's sample; `None` if its midpoint or end leaves
+/// the interior mode or the drag bound. `rung` is the ladder's rung of the step, whose maps
+/// the table holds whole; else the step is the tables' product.
+fn exact_step(
+    run: &Run,
+    maps: &Maps,
+    start: &Sample,
+    p: &StepStart,
+    rung: Option<usize>,
+    x: &[f64; 3],
+) -> Option<ExactStep> {
+    let (t, h, y0) = (start.t, p.h, p.y0);
+    let (tm, t1) = (t + 0.5 * h, t + h);
+    let sys = &run.system;
     let (ym, y1) = match rung {
         Some(k) => (maps.halves[k].apply(&y0), maps.fulls[k].apply(&y0)),
         None => maps.apply_pair((0.5 * h, h), &y0),
     };
-    let (xm, x1) = (unpack(&ym, v_ref, kp), unpack(&y1, v_ref, kp));
-    let om = interior_outputs(sys, maps, (tm, &xm), &um, am)?;
-    let o1 = interior_outputs(sys, maps, (t1, &x1), &u1, a1)?;
+    let (xm, x1) = (unpack(&ym, maps), unpack(&y1, maps));
+    let om = interior_outputs(sys, maps, (tm, &xm), &p.um, p.angles[0])?;
+    let o1 = interior_outputs(sys, maps, (t1, &x1), &p.u1, p.angles[1])?;
     let sample = StepSample {
         t0_s: t,
         x0: *x,
         u0: start.u,
         tm_s: tm,
         xm,
-        um,
+        um: p.um,
         t1_s: t1,
         x1,
-        u1,
+        u1: p.u1,
     };
     let end = Sample {
         t: t1,
-        u: u1,
-        q: q1,
+        u: p.u1,
+        q: p.q1,
     };
     Some(ExactStep {
         sample,
@@ -794,6 +885,10 @@ const ROOT_STEPS: u32 = 12;
 /// step's length (the extremum's value is flat in its time: its error is of the order of
 /// the square of this, relative).
 const ROOT_TOL: f64 = 1e-6;
+/// The Newton iteration also stops where the rest of the way to the extremum would change
+/// its value by less than VALUE_TOL of it (the quadratic model at the last point: the slope
+/// f and its rate f′ give the rise f²/(2|f′|)).
+const VALUE_TOL: f64 = 1e-10;
 
 /// Locates the interior maxima of |T| and of the speed error |V − v| (after the settle time)
 /// of one exact step on its solution, when they could exceed the run's so far, and hands
@@ -828,22 +923,42 @@ fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: 
             if !q.may_peak(a, b, 0.5 * h) {
                 continue;
             }
-            // From the vertex of the slope's linear interpolant, on the solution from the
-            // half's start.
-            let guess = 0.5 * h * a.1 / (a.1 - b.1);
-            let slope_and_rate = |c: f64| {
-                let yc = maps.apply(c, &y[half]);
-                let my = maps.m_times(&yc);
-                (q.scale * my[q.row], q.scale * maps.m_row(q.row, &my), yc)
-            };
-            let (sc, yc) = root(slope_and_rate, 0.5 * h, guess, a.1);
-            let tc = s.t0_s + 0.5 * h * half as f64 + sc;
-            let x = unpack(&yc, maps.v_ref, kp);
-            let u = run.road.value_at(tc, false);
-            let o = run.system.outputs(tc, &x, &u);
-            run.tally.acc.add_extremum(&o.sample);
+            let start = (s.t0_s + 0.5 * h * half as f64, &y[half]);
+            search_extremum(run, maps, &q, start, (0.5 * h, a.1, b.1), &y[half + 1]);
         }
     }
+}
+
+/// Locates the extremum of `q` on the half step from `start` (time, augmented state), of
+/// length `len`, whose slope turns from `slopes.0` to `slopes.1` at `end`, and hands it to
+/// the accumulators. Out of line: few steps need it (some 50 of the 1 900 of a Table 2
+/// hour), and the step loop is faster without its frame.
+#[cold]
+#[inline(never)]
+fn search_extremum(
+    run: &mut Run,
+    maps: &Maps,
+    q: &Quantity,
+    (t0, y0): (f64, &V6),
+    (len, f0, f1): (f64, f64, f64),
+    end: &V6,
+) {
+    // From the root of the slope's cubic through the half's end slopes and rates, on the
+    // solution from the half's start.
+    let rate = |y: &V6| q.scale * maps.m_row(q.row, &maps.m_times(y));
+    let guess = hermite_root([(f0, rate(y0)), (f1, rate(end))], len);
+    let slope_and_rate = |c: f64| {
+        let yc = maps.apply(c, y0);
+        let my = maps.m_times(&yc);
+        let f = (q.scale * my[q.row], q.scale * maps.m_row(q.row, &my));
+        (f, q.value(&yc), yc)
+    };
+    let (sc, yc) = root(slope_and_rate, len, guess, f0);
+    let tc = t0 + sc;
+    let x = unpack(&yc, maps);
+    let u = run.road.value_at(tc, false);
+    let o = run.system.outputs(tc, &x, &u);
+    run.tally.acc.add_extremum(&o.sample);
 }
 
 /// The torque or the speed error as a function of the augmented state.
@@ -885,18 +1000,57 @@ impl Quantity {
     }
 }
 
-/// A root in (0, h) of the function `f` gives with its derivative (and the state there),
-/// f(0) = `f0` and f(h) of the opposite sign, from `guess`: Newton's method kept inside the
-/// bracket (bisection where a Newton step would leave it), until a step below
-/// [`ROOT_TOL`]·h; returns the last point evaluated and its state.
-fn root(f: impl Fn(f64) -> (f64, f64, V6), h: f64, guess: f64, f0: f64) -> (f64, V6) {
+/// The root in (0, `len`) of the cubic Hermite interpolant of a slope with the (slope, rate)
+/// `ends` at 0 and `len` (the slopes of opposite signs): a guess for [`root`] that costs no
+/// map. Newton's method on the cubic kept inside its bracket, a few steps.
+fn hermite_root(ends: [(f64, f64); 2], len: f64) -> f64 {
+    let [(f0, d0), (f1, d1)] = ends;
+    // The cubic in x ∈ [0, 1]: p(x) = f0·h00 + len·d0·h10 + f1·h01 + len·d1·h11.
+    let (m0, m1) = (len * d0, len * d1);
+    let p = |x: f64| {
+        let (x2, x3) = (x * x, x * x * x);
+        let v = f0 * (2.0 * x3 - 3.0 * x2 + 1.0)
+            + m0 * (x3 - 2.0 * x2 + x)
+            + f1 * (3.0 * x2 - 2.0 * x3)
+            + m1 * (x3 - x2);
+        let dv = f0 * (6.0 * x2 - 6.0 * x)
+            + m0 * (3.0 * x2 - 4.0 * x + 1.0)
+            + f1 * (6.0 * x - 6.0 * x2)
+            + m1 * (3.0 * x2 - 2.0 * x);
+        (v, dv)
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut x = f0 / (f0 - f1);
+    for _ in 0..6 {
+        let (v, dv) = p(x);
+        if (v > 0.0) == (f0 > 0.0) {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let next = x - v / dv;
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    x * len
+}
+
+/// A root in (0, h) of the function `f` gives with its derivative (and the value of the
+/// quantity and the state there), f(0) = `f0` and f(h) of the opposite sign, from `guess`:
+/// Newton's method kept inside the bracket (bisection where a Newton step would leave it),
+/// until a step below [`ROOT_TOL`]·h or a rise of the value below [`VALUE_TOL`] of it;
+/// returns the last point evaluated and its state.
+fn root(f: impl Fn(f64) -> ((f64, f64), f64, V6), h: f64, guess: f64, f0: f64) -> (f64, V6) {
     let (mut a, mut b) = (0.0, h);
     let mut c = if guess > 0.0 && guess < h {
         guess
     } else {
         0.5 * h
     };
-    let (mut fc, mut dc, mut yc) = f(c);
+    let ((mut fc, mut dc), mut vc, mut yc) = f(c);
     for _ in 1..ROOT_STEPS {
         if fc == 0.0 {
             break;
@@ -907,16 +1061,16 @@ fn root(f: impl Fn(f64) -> (f64, f64, V6), h: f64, guess: f64, f0: f64) -> (f64,
             b = c;
         }
         let newton = c - fc / dc;
-        let next = if newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
+        let inside = newton > a && newton < b;
+        if inside && fc * fc <= 2.0 * VALUE_TOL * (dc * vc).abs() {
+            break;
+        }
+        let next = if inside { newton } else { 0.5 * (a + b) };
         if (next - c).abs() <= ROOT_TOL * h {
             break;
         }
         c = next;
-        (fc, dc, yc) = f(c);
+        ((fc, dc), vc, yc) = f(c);
     }
     (c, yc)
 }
@@ -970,34 +1124,79 @@ mod tests {
         }
     }
 
-    /// A sharp kink is seen by [`simpson_ok`] on a 1 s step and not on a 1/64 s one; a
-    /// smooth stretch passes on 4 s.
-    #[test]
-    fn simpson_check_rejects_a_sharp_transient_and_passes_a_smooth_one() {
-        let system = super::super::tests::system(1e9, f64::INFINITY, true);
-        let maps = Maps::new(&system, true, 1.4);
-        let kp = system.controller.gains.kp;
-        // At equilibrium on a constant grade (the state that holds it), then a grade term
-        // that starts to ramp at 20 %/s-like rate: the loop's transient.
+    /// A settled loop on a constant grade, and the same state where the grade starts to
+    /// ramp at a 20 %/s-like rate (a steep kink: the loop's transient follows).
+    fn settled_and_kink(maps: &Maps, kp: f64) -> (V6, V6) {
         let q = -0.6;
         let hold = |y: &V6| maps.apply(200.0, y);
         let y_eq = (0..20).fold(V6::new(0.0, 200.0, 200.0, kp * q, 0.0, 0.0), |y, _| {
             hold(&y)
         });
         let settled = V6::new(y_eq[0], y_eq[1], y_eq[2], kp * q, 0.0, 0.0);
-        let step = |y0: &V6, h: f64| [*y0, maps.apply(0.5 * h, y0), maps.apply(h, y0)];
-        assert!(
-            simpson_ok(&maps, &step(&settled, 4.0), 4.0),
-            "a settled loop"
-        );
         let kink = V6::new(settled[0], settled[1], settled[2], kp * q, -kp * 2.0, 0.0);
+        (settled, kink)
+    }
+
+    /// The trapezoid's error functionals of the ladder's steps give the error computed from
+    /// the step itself (its ends and [`Maps::loop_integral`]) on states that are not the
+    /// unit ones, motoring and regenerating.
+    #[test]
+    fn kink_functionals_match_the_trapezoid_on_the_step() {
+        let system = super::super::tests::system(1e9, f64::INFINITY, true);
+        let kp = system.controller.gains.kp;
+        for (motoring, t0) in [(true, 220.0), (false, -80.0)] {
+            let maps = Maps::new(&system, motoring, 1.4);
+            let kink = maps.kink.expect("a loop with integral action");
+            let y0 = V6::new(
+                0.3 * kp * 0.01,
+                t0,
+                t0 + 4.0,
+                -kp * 0.6,
+                kp * 0.2,
+                -kp * 0.03,
+            );
+            for (k, w) in kink.iter().enumerate() {
+                let h = LADDER_S[k];
+                let y1 = maps.apply(h, &y0);
+                let direct =
+                    0.5 * h * (y0[1] + y1[1]) - maps.loop_integral(&y0, &y1, h).unwrap()[1];
+                let tol = 1e-9 * h * t0.abs();
+                assert!(
+                    (w.dot(&y0) - direct).abs() <= tol,
+                    "rung {k}: {} vs {direct}",
+                    w.dot(&y0)
+                );
+            }
+        }
+    }
+
+    /// A steep kink fails the trace's check on the 1 s and 1/4 s rungs and on a 0.7 s last
+    /// step, and passes on 1/16 s and 1/64 s; a settled loop passes on 4 s and on 3.3 s. The
+    /// kink's missed area is the same on 4 s as on 1 s (the transient's, within 1 %: why
+    /// the bound is absolute). The shorter rung chosen from 4 s passes, the next longer one
+    /// does not.
+    #[test]
+    fn trace_check_rejects_a_sharp_transient_and_passes_a_smooth_one() {
+        let system = super::super::tests::system(1e9, f64::INFINITY, true);
+        let maps = Maps::new(&system, true, 1.4);
+        let kp = system.controller.gains.kp;
+        let (settled, kink) = settled_and_kink(&maps, kp);
+        let step = |y0: &V6, h: f64| [*y0, maps.apply(0.5 * h, y0), maps.apply(h, y0)];
+        assert!(maps.ladder_trace_ok(&settled, RUNGS - 1), "a settled loop");
+        assert!(trace_ok(&maps, &step(&settled, 3.3), 3.3), "settled, 3.3 s");
+        let passes: Vec<bool> = (0..4).map(|k| maps.ladder_trace_ok(&kink, k)).collect();
+        assert_eq!(passes, [true, true, false, false], "the kink on 1/64 … 1 s");
         assert!(
-            !simpson_ok(&maps, &step(&kink, 1.0), 1.0),
-            "a steep kink on 1 s"
+            !trace_ok(&maps, &step(&kink, 0.7), 0.7),
+            "the kink on 0.7 s"
         );
+        let area = maps.kink.unwrap().map(|w| w.dot(&kink));
         assert!(
-            simpson_ok(&maps, &step(&kink, 1.0 / 64.0), 1.0 / 64.0),
-            "on 1/64 s"
+            (area[4] - area[3]).abs() <= 0.01 * area[3].abs(),
+            "{area:?}"
         );
+        let k = maps.shorter_rung(&kink, RUNGS - 1);
+        assert!(maps.ladder_trace_ok(&kink, k), "rung {k}");
+        assert!(!maps.ladder_trace_ok(&kink, k + 1), "rung {}", k + 1);
     }
 }
