@@ -295,7 +295,7 @@ fn removing_any_drive_leaves_a_valid_study_whose_sets_lack_it() {
 
 /// The winding temperature the figures draw is the one `designs.csv` reports: the same cycle,
 /// the same model (the figure samples the periodic cycle 4 times per thermal segment, so its
-/// highest sample is at most the exact peak and within 0.5 K of it).
+/// highest sample is at most the exact peak, to the file's rounding, and within 0.5 K of it).
 #[test]
 fn the_figures_show_the_winding_temperature_of_designs_csv() {
     let dir = scratch("figures");
@@ -325,8 +325,11 @@ fn the_figures_show_the_winding_temperature_of_designs_csv() {
             .iter()
             .map(|p| p.1)
             .fold(f64::MIN, f64::max);
+        // designs.csv holds the peak to 6 significant digits (`Metrics::rounded`): it may
+        // lie below the drawn samples by half its last digit.
+        let rounding = 5e-6 * csv_peak.abs();
         assert!(
-            drawn <= csv_peak + 1e-9 && csv_peak - drawn < 0.5,
+            drawn <= csv_peak + rounding && csv_peak - drawn < 0.5,
             "{}: figure {drawn} vs designs.csv {csv_peak}",
             row["drive"]
         );
