@@ -47,8 +47,14 @@ pub struct Work<'w, T> {
     pub group: &'w (dyn Fn(usize) -> usize + Sync),
 }
 
+/// A block is twice as long as the one before it, up to this many times the first: the
+/// first rows reach the sink soon (a killed run keeps them), and a long sweep waits at few
+/// block ends (each leaves cores idle while the block's last group finishes).
+pub const BLOCK_GROWTH: usize = 8;
+
 /// Evaluates `work` for `i` in `start..total`, some `block_size` at a time in parallel (a
-/// block ends at the end of a group), and calls `sink(i, result)` in increasing `i`.
+/// block ends at the end of a group; each block twice as long as the one before, up to
+/// [`BLOCK_GROWTH`] times `block_size`), and calls `sink(i, result)` in increasing `i`.
 /// `on_progress` is called (from worker threads) after each evaluation, with the work
 /// weighted by its cost. Stops at the first sink error.
 ///
@@ -101,9 +107,9 @@ where
     };
     // The block evaluated last, waiting for the sink: (its first design, its results).
     let mut pending: (usize, Vec<T>) = (start, Vec::new());
-    let mut lo = start;
+    let (mut lo, mut size) = (start, block_size);
     while lo < total || !pending.1.is_empty() {
-        let mut hi = (lo + block_size).min(total);
+        let mut hi = (lo + size).min(total);
         while hi < total && group(hi) == group(hi - 1) {
             hi += 1;
         }
@@ -115,6 +121,7 @@ where
         sunk?;
         pending = (lo, next);
         lo = hi;
+        size = (2 * size).min(BLOCK_GROWTH * block_size);
     }
     Ok(())
 }
