@@ -271,9 +271,9 @@ fn the_default_studys_route_cycles_match_the_1ms_reference() {
 }
 
 /// Steeper grade ramps than Table 2's 2 %/s (a study's `max_rate_pct_s`), whose kinks leave
-/// the loop a sharper transient: the propagator's first step at a kink shortens where
-/// Simpson's rule would miss it (20 and 100 %/s at 1 s first steps gave 8.3e-4 and 3.8e-3 on
-/// the winding peak; now within 3.3e-4), and a gentler ramp at a higher speed.
+/// the loop a sharper transient: the propagator's first step at a kink shortens where the
+/// trace's straight line would miss it (4 s first steps unchecked gave 4.5e-3 on the winding
+/// peak at 20 %/s; now within 1.6e-4), and a gentler ramp at a higher speed.
 #[test]
 fn steep_grade_ramps_match_the_1ms_reference() {
     let c = catalog();

@@ -502,12 +502,14 @@ pub(super) fn propagate(
     let (mut t, mut at_break, mut smooth) = (run.w.t0, true, false);
     while t < run.w.t_end {
         let b = boundary(run, t);
-        let first = if smooth && !load_jumps(run, t) {
+        // The input from the right at t: the piece's start (read once).
+        let u = run.road.value_at(t, false);
+        let first = if smooth && run.road.value_at(t, true) == u {
             KINK_RUNG
         } else {
             0
         };
-        let reached = exact_piece(run, &mut tables, (t, b), first, &mut stats);
+        let reached = exact_piece(run, &mut tables, ((t, u), b), first, &mut stats);
         if reached > t {
             (steps, at_break) = (FallbackSteps::new(run.w.step_s), false);
         }
@@ -575,10 +577,13 @@ impl FallbackSteps {
 
 /// Whether the speed reference changes between `t` and `b`.
 fn speed_ramps(run: &mut Run, t: f64, b: f64) -> bool {
-    let (v0, v1) = (
-        run.road.value_at(t, false).speed_m_s,
-        run.road.value_at(b, true).speed_m_s,
-    );
+    let u = run.road.value_at(t, false);
+    speed_ramps_from(run, &u, b)
+}
+
+/// Whether the speed reference changes from `u` (the input at a time before `b`) to `b`.
+fn speed_ramps_from(run: &mut Run, u: &RoadPoint, b: f64) -> bool {
+    let (v0, v1) = (u.speed_m_s, run.road.value_at(b, true).speed_m_s);
     (v1 - v0).abs() > 1e-12 * (1.0 + v0.abs())
 }
 
@@ -631,15 +636,20 @@ fn fallback(
 }
 
 /// The table of the interior mode of `x` under `u`, built on first use; `None` outside an
-/// interior mode, for a speed reference that is not constant up to `b`, or when the run
-/// already holds [`MAX_TABLES`] tables.
-fn table_for(run: &mut Run, tables: &mut Vec<Maps>, x: &[f64; 3], t: f64, b: f64) -> Option<usize> {
-    if speed_ramps(run, t, b) {
+/// interior mode, for a speed reference that is not constant from `u` up to `b`, or when
+/// the run already holds [`MAX_TABLES`] tables.
+fn table_for(
+    run: &mut Run,
+    tables: &mut Vec<Maps>,
+    x: &[f64; 3],
+    u: &RoadPoint,
+    b: f64,
+) -> Option<usize> {
+    if speed_ramps_from(run, u, b) {
         return None;
     }
-    let u = run.road.value_at(t, false);
     let motoring = x[1] > 0.0;
-    if !interior(&run.system, x, &u, motoring) {
+    if !interior(&run.system, x, u, motoring) {
         return None;
     }
     let v = u.speed_m_s;
@@ -649,11 +659,6 @@ fn table_for(run: &mut Run, tables: &mut Vec<Maps>, x: &[f64; 3], t: f64, b: f64
         return Some(i);
     }
     (tables.len() < MAX_TABLES).then(|| push_table(tables, &run.system, motoring, v))
-}
-
-/// Whether the input jumps at `t` (a held grade's step, a speed reference's jump).
-fn load_jumps(run: &mut Run, t: f64) -> bool {
-    run.road.value_at(t, true) != run.road.value_at(t, false)
 }
 
 /// Builds the table of (`motoring`, `v_ref`) at the end of `tables`, returns its index. Out
@@ -671,23 +676,22 @@ fn push_table(
     tables.len() - 1
 }
 
-/// Exact steps from `t0` towards `b` while the loop stays in its interior mode, the first of
-/// them of the ladder's rung `first`; returns the time reached (`b`, or where a step would
-/// leave the mode).
+/// Exact steps from `t0` (input `u0` there, from the right) towards `b` while the loop
+/// stays in its interior mode, the first of them of the ladder's rung `first`; returns the
+/// time reached (`b`, or where a step would leave the mode).
 fn exact_piece(
     run: &mut Run,
     tables: &mut Vec<Maps>,
-    (t0, b): (f64, f64),
+    ((t0, u0), b): ((f64, RoadPoint), f64),
     first: usize,
     stats: &mut IntegrationStats<3>,
 ) -> f64 {
     let x = stats.x_end;
-    let Some(i) = table_for(run, tables, &x, t0, b) else {
+    let Some(i) = table_for(run, tables, &x, &u0, b) else {
         return t0;
     };
     let maps = &tables[i];
     run.system.mode.set(Mode::FREE);
-    let u0 = run.road.value_at(t0, false);
     let mut start = Sample {
         t: t0,
         u: u0,
