@@ -272,8 +272,9 @@ fn the_default_studys_route_cycles_match_the_1ms_reference() {
 
 /// Steeper grade ramps than Table 2's 2 %/s (a study's `max_rate_pct_s`), whose kinks leave
 /// the loop a sharper transient: the propagator's first step at a kink shortens where the
-/// trace's straight line would miss it (4 s first steps unchecked gave 4.5e-3 on the winding
-/// peak at 20 %/s; now within 1.6e-4), and a gentler ramp at a higher speed.
+/// trace's straight line would miss it (unchecked 4 s first steps gave up to 4.5e-3 on the
+/// winding peak at 20 %/s over seeds 100–105; these missions are now within 1.6e-4), and a
+/// gentler ramp at a higher speed.
 #[test]
 fn steep_grade_ramps_match_the_1ms_reference() {
     let c = catalog();
