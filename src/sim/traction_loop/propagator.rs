@@ -802,7 +802,10 @@ fn step_start(run: &mut Run, maps: &Maps, start: &Sample, h: f64, x: &[f64; 3]) 
     let u1 = run.road.value_at(t + h, true);
     let (sys, v_ref) = (&run.system, maps.v_ref);
     let kp = sys.controller.gains.kp;
-    let angles = [&um, &u1].map(|u| RoadAngle::from_grade_pct(u.grade_pct));
+    let angles = [
+        RoadAngle::from_grade_pct(um.grade_pct),
+        RoadAngle::from_grade_pct(u1.grade_pct),
+    ];
     let (qm, q1) = (
         grade_term(sys, v_ref, angles[0]),
         grade_term(sys, v_ref, angles[1]),
@@ -921,7 +924,9 @@ fn locate_extremes(run: &mut Run, maps: &Maps, s: &StepSample<3, RoadPoint>, y: 
         best: err,
     };
     for q in [torque, speed_err] {
-        let ends = y.map(|y| (q.value(&y), q.slope(maps, &y)));
+        // (Not `y.map`: the array's map was not inlined, 7 % of a mission.)
+        let end = |y: &V6| (q.value(y), q.slope(maps, y));
+        let ends = [end(&y[0]), end(&y[1]), end(&y[2])];
         for half in 0..2 {
             let (a, b) = (ends[half], ends[half + 1]);
             if !q.may_peak(a, b, 0.5 * h) {
