@@ -692,6 +692,7 @@ fn exact_piece(
     };
     let maps = &tables[i];
     run.system.mode.set(Mode::FREE);
+    let input = PieceInput::new((t0, u0), (b, run.road.value_at(b, true)));
     let mut start = Sample {
         t: t0,
         u: u0,
@@ -709,7 +710,7 @@ fn exact_piece(
         } else {
             (LADDER_S[rung], Some(rung))
         };
-        let p = step_start(run, maps, &start, h, &stats.x_end);
+        let p = step_start(run, (maps, &input), &start, h, &stats.x_end);
         if first_step && rung > 0 && !maps.ladder_trace_ok(&p.y0, rung) {
             // A kink too sharp for this first step (a piece's last step too: its
             // transient's missed area is nearly the rung's): the longest shorter rung whose
@@ -767,6 +768,44 @@ fn trace_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
     error.abs() <= TRACE_TOL_S * scale
 }
 
+/// The input over a piece (between two breakpoints of the profile, where it is affine in
+/// time: a linear or held grade, a constant speed reference), from its two ends: what the
+/// profile's lookup gives, without the lookup (two per step).
+struct PieceInput {
+    t0: f64,
+    u0: RoadPoint,
+    b: f64,
+    u_end: RoadPoint,
+    inv_len: f64,
+}
+
+impl PieceInput {
+    /// The piece from `t0` (input `u0` from the right) to `b` (`u_end` from the left).
+    fn new((t0, u0): (f64, RoadPoint), (b, u_end): (f64, RoadPoint)) -> PieceInput {
+        PieceInput {
+            t0,
+            u0,
+            b,
+            u_end,
+            inv_len: 1.0 / (b - t0),
+        }
+    }
+
+    /// The input at `t` in (t0, b] (from the left at b).
+    #[inline(always)]
+    fn at(&self, t: f64) -> RoadPoint {
+        if t >= self.b {
+            return self.u_end;
+        }
+        let th = (t - self.t0) * self.inv_len;
+        let (a, e) = (&self.u0, &self.u_end);
+        RoadPoint {
+            speed_m_s: a.speed_m_s + th * (e.speed_m_s - a.speed_m_s),
+            grade_pct: a.grade_pct + th * (e.grade_pct - a.grade_pct),
+        }
+    }
+}
+
 /// The input and the grade term at one time of a step.
 struct Sample {
     /// Time, s.
@@ -796,10 +835,15 @@ struct StepStart {
 }
 
 /// The [`StepStart`] of a step of length `h` from `start`, state `x`.
-fn step_start(run: &mut Run, maps: &Maps, start: &Sample, h: f64, x: &[f64; 3]) -> StepStart {
+fn step_start(
+    run: &Run,
+    (maps, input): (&Maps, &PieceInput),
+    start: &Sample,
+    h: f64,
+    x: &[f64; 3],
+) -> StepStart {
     let (t, q0) = (start.t, start.q);
-    let um = run.road.value_at(t + 0.5 * h, false);
-    let u1 = run.road.value_at(t + h, true);
+    let (um, u1) = (input.at(t + 0.5 * h), input.at(t + h));
     let (sys, v_ref) = (&run.system, maps.v_ref);
     let kp = sys.controller.gains.kp;
     let angles = [
