@@ -156,7 +156,7 @@ pub fn row_bytes(o: &Outcome, drives: &[DriveStudy]) -> Result<Vec<u8>, csv::Err
 /// but at most the last FLUSH_ROWS − 1 (which a resume evaluates again), and the sweep's
 /// writer makes one system call per 16 rows, not per row (the sink's time halved on the
 /// default study's fan rows, where it ran beside the workers).
-const FLUSH_ROWS: u32 = 16;
+pub const FLUSH_ROWS: u32 = 16;
 
 /// A `designs.csv` being written.
 pub struct DesignsWriter {

@@ -1,5 +1,7 @@
 //! The expected cost of evaluating a design, for the progress bar's estimate of the time left
-//! and nothing else (no verdict, no file depends on it).
+//! and the length of the sweep's blocks ([`super::runner::BLOCK_MAX_COST_US`]), and nothing
+//! else (no verdict, no file depends on it: the rows reach the sink in design order whatever
+//! the blocks).
 //!
 //! The designs of a sweep differ in cost by four orders of magnitude: a traction row runs
 //! every load-case mission and every phase of the route through the closed loop, a fan row

@@ -19,12 +19,14 @@ use crate::optim::pareto::{DIMS, Point, beats, order};
 /// A design's objective values in the study's order ([`Context::objective_values`]).
 pub type Objectives = [f64; DIMS];
 
-/// Designs evaluated per parallel block (at least; a block ends at the end of a design's
-/// scenarios): large enough to keep every core busy, small enough that memory does not grow
-/// with the sweep and that rows reach the file (and a killed run keeps them) soon after
-/// they are evaluated. 256 gave 1 → 2 threads 1.86× against 1.83× on the default study
-/// (the traction rows' block tails, docs/performance.md) but wrote a small study's first
-/// rows only at its end (`tests/resume.rs` could not kill its run mid-sweep).
+/// Designs of the first parallel block (at least; a block ends at the end of a design's
+/// scenarios; later blocks grow, [`runner::BLOCK_GROWTH`], [`runner::BLOCK_MAX_COST_US`]):
+/// large enough to keep every core busy, small enough that memory does not grow with the
+/// sweep and that the first rows reach the file (and a killed run keeps them) soon after
+/// they are evaluated. A fixed 256 wrote a small study's first rows only at its end
+/// (`tests/resume.rs` could not kill its run mid-sweep); growing blocks from 64 keep the
+/// first rows early and leave fewer block ends, where a core waits for the block's last
+/// design (docs/performance.md).
 pub const BLOCK_SIZE: usize = 64;
 
 /// Counts of one drive.

@@ -52,9 +52,31 @@ pub struct Work<'w, T> {
 /// block ends (each leaves cores idle while the block's last group finishes).
 pub const BLOCK_GROWTH: usize = 8;
 
+/// A block grows past its first length only while its expected cost ([`Work::cost`]) stays
+/// below this, µs on one core: a cancel (checked between blocks) and the rows' arrival at
+/// the sink wait at most some seconds on heavy rows (traction missions), while light rows
+/// (fan duties) fill long blocks.
+pub const BLOCK_MAX_COST_US: u64 = 4_000_000;
+
+/// The end of the block from `lo`: `size` items (at least `min` and at most `size` while
+/// its expected cost stays below [`BLOCK_MAX_COST_US`]), then on to the end of a group.
+fn block_end<T>(lo: usize, (size, min): (usize, usize), total: usize, work: &Work<'_, T>) -> usize {
+    let (mut hi, mut cost) = (lo, 0u64);
+    let full = (lo + size).min(total);
+    while hi < full && (hi < lo + min || cost < BLOCK_MAX_COST_US) {
+        cost = cost.saturating_add((work.cost)(hi));
+        hi += 1;
+    }
+    while hi < total && hi > lo && (work.group)(hi) == (work.group)(hi - 1) {
+        hi += 1;
+    }
+    hi
+}
+
 /// Evaluates `work` for `i` in `start..total`, some `block_size` at a time in parallel (a
 /// block ends at the end of a group; each block twice as long as the one before, up to
-/// [`BLOCK_GROWTH`] times `block_size`), and calls `sink(i, result)` in increasing `i`.
+/// [`BLOCK_GROWTH`] times `block_size` and while its expected cost is below
+/// [`BLOCK_MAX_COST_US`]), and calls `sink(i, result)` in increasing `i`.
 /// `on_progress` is called (from worker threads) after each evaluation, with the work
 /// weighted by its cost. Stops at the first sink error.
 ///
@@ -109,10 +131,7 @@ where
     let mut pending: (usize, Vec<T>) = (start, Vec::new());
     let (mut lo, mut size) = (start, block_size);
     while lo < total || !pending.1.is_empty() {
-        let mut hi = (lo + size).min(total);
-        while hi < total && group(hi) == group(hi - 1) {
-            hi += 1;
-        }
+        let hi = block_end(lo, (size, block_size), total, work);
         let (first, block) = std::mem::take(&mut pending);
         let (sunk, next) = rayon::join(
             || (block.into_iter().enumerate()).try_for_each(|(k, r)| sink(first + k, r)),
@@ -155,6 +174,27 @@ mod tests {
         })
         .unwrap();
         out
+    }
+
+    /// Blocks of light items grow to their full length; heavy ones stop at the first
+    /// length once their expected cost reaches the cap; either ends at a group's end.
+    #[test]
+    fn a_block_ends_at_its_length_its_cost_cap_or_its_groups_end() {
+        let heavy = BLOCK_MAX_COST_US / 3;
+        let work = Work {
+            eval: &|i| i,
+            cost: &|i| if i < 100 { 1 } else { heavy },
+            group: &|i| i / 5,
+        };
+        // Light items: the full 32, then on to the group's end at 35.
+        assert_eq!(block_end(0, (32, 8), 1000, &work), 35);
+        // Heavy items from 100: the first 8 whatever their cost, then the group's end.
+        assert_eq!(block_end(100, (32, 8), 1000, &work), 110);
+        // Light then heavy: past the first 8 until the cost reaches the cap (3 heavy items
+        // from 100), then the group's end.
+        assert_eq!(block_end(80, (64, 8), 1000, &work), 105);
+        // The end of the items.
+        assert_eq!(block_end(990, (64, 8), 1000, &work), 1000);
     }
 
     #[test]
