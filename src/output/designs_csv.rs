@@ -145,10 +145,19 @@ pub fn row(o: &Outcome, drives: &[DriveStudy]) -> Vec<String> {
 /// # Errors
 /// [`csv::Error`] if a field cannot be written.
 pub fn row_bytes(o: &Outcome, drives: &[DriveStudy]) -> Result<Vec<u8>, csv::Error> {
+    record_bytes(row(o, drives))
+}
+
+/// One CSV record as bytes, line end included.
+fn record_bytes<I, T>(record: I) -> Result<Vec<u8>, csv::Error>
+where
+    I: IntoIterator<Item = T>,
+    T: AsRef<[u8]>,
+{
     let mut w = csv::WriterBuilder::new()
         .buffer_capacity(1024)
         .from_writer(Vec::with_capacity(1024));
-    w.write_record(row(o, drives))?;
+    w.write_record(record)?;
     w.into_inner().map_err(|e| e.into_error().into())
 }
 
@@ -199,11 +208,7 @@ impl DesignsWriter {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let tmp = partial_path(path);
         let file = File::create(&tmp).map_err(io(&tmp))?;
-        let mut header_row = csv::Writer::from_writer(Vec::new());
-        header_row
-            .write_record(header())
-            .map_err(|e| csv_err(&tmp, e))?;
-        let bytes = (header_row.into_inner()).map_err(|e| csv_err(&tmp, e.into_error().into()))?;
+        let bytes = record_bytes(header()).map_err(|e| csv_err(&tmp, e))?;
         let mut w = DesignsWriter {
             file: BufWriter::new(file),
             tmp,

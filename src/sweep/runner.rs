@@ -41,7 +41,8 @@ impl Progress {
 pub struct Work<'w, T> {
     /// The evaluation of item i.
     pub eval: &'w (dyn Fn(usize) -> T + Sync),
-    /// Its expected cost (progress weights).
+    /// Its expected cost: the progress's weights and the blocks' lengths
+    /// ([`BLOCK_MAX_COST_US`]).
     pub cost: &'w (dyn Fn(usize) -> u64 + Sync),
     /// Its group.
     pub group: &'w (dyn Fn(usize) -> usize + Sync),
@@ -102,8 +103,8 @@ where
     let work_done = AtomicU64::new(at_start.1);
     let one = |i: usize| {
         let r = eval(i);
-        let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-        let w = work_done.fetch_add(cost(i), Ordering::Relaxed) + cost(i);
+        let (d, c) = (done.fetch_add(1, Ordering::Relaxed) + 1, cost(i));
+        let w = work_done.fetch_add(c, Ordering::Relaxed) + c;
         on_progress(Progress {
             done: d,
             total,

@@ -247,9 +247,7 @@ impl Maps {
             let h = LADDER_S[k];
             for i in 0..6 {
                 let unit = V6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 });
-                let end = self.fulls[k].apply(&unit);
-                let exact = self.loop_integral(&unit, &end, h)?;
-                w[i] = 0.5 * h * (unit[1] + end[1]) - exact[1];
+                w[i] = self.trapezoid_error(&unit, &self.fulls[k].apply(&unit), h)?;
             }
         }
         Some(out)
@@ -274,6 +272,14 @@ impl Maps {
             .rev()
             .find(|&k| self.ladder_trace_ok(y0, k))
             .unwrap_or(0)
+    }
+
+    /// The trapezoid's error on ∫T over the step of length `h` from `y0` to `y1`, N·m·s: its
+    /// straight line on the ends (the trace's) less the exact integral
+    /// ([`Maps::loop_integral`]); `None` if the loop block is singular.
+    fn trapezoid_error(&self, y0: &V6, y1: &V6, h: f64) -> Option<f64> {
+        let exact = self.loop_integral(y0, y1, h)?;
+        Some(0.5 * h * (y0[1] + y1[1]) - exact[1])
     }
 
     /// ∫₀ʰ of the loop's states [y₀, y₁, y₂] over a step from `y0` to `y1`, exactly: the
@@ -758,10 +764,9 @@ const TRACE_TOL_S: f64 = 4e-3;
 /// its exact integral ([`Maps::loop_integral`]). A loop whose block is singular (no
 /// integral action) is not checked: the ladder as it is.
 fn trace_ok(maps: &Maps, y: &[V6; 3], h: f64) -> bool {
-    let Some(exact) = maps.loop_integral(&y[0], &y[2], h) else {
+    let Some(error) = maps.trapezoid_error(&y[0], &y[2], h) else {
         return true;
     };
-    let error = 0.5 * h * (y[0][1] + y[2][1]) - exact[1];
     let scale = [y[0][1], y[1][1], y[2][1]]
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
@@ -1251,5 +1256,42 @@ mod tests {
         let k = maps.shorter_rung(&kink, RUNGS - 1);
         assert!(maps.ladder_trace_ok(&kink, k), "rung {k}");
         assert!(!maps.ladder_trace_ok(&kink, k + 1), "rung {}", k + 1);
+    }
+
+    /// A piece's input from its two ends is the profile's own lookup between breakpoints:
+    /// every piece of a Table 2 hour (linear grades) at its quarter points and its end.
+    #[test]
+    fn piece_input_matches_the_profile_between_breakpoints() {
+        use crate::sim::engine::LoadCycle;
+        use crate::sim::road_profile::{RandomRoadSettings, RoadProfile};
+        let mut road = RoadProfile::random(&RandomRoadSettings::default()).unwrap();
+        let mut t0 = 0.0;
+        let mut pieces = 0;
+        while let Some(b) = road.next_breakpoint_after(t0) {
+            let (u0, ub) = (road.value_at(t0, false), road.value_at(b, true));
+            let input = PieceInput::new((t0, u0), (b, ub));
+            for (f, at_end) in [(0.25, false), (0.5, false), (0.75, false), (1.0, true)] {
+                let t = t0 + f * (b - t0);
+                let (a, e) = (input.at(t), road.value_at(t, at_end));
+                assert!(
+                    (a.grade_pct - e.grade_pct).abs() <= 1e-12 * (1.0 + e.grade_pct.abs())
+                        && (a.speed_m_s - e.speed_m_s).abs() <= 1e-12 * e.speed_m_s.abs(),
+                    "t {t}: {a:?} vs {e:?}"
+                );
+            }
+            (t0, pieces) = (b, pieces + 1);
+        }
+        assert!(pieces > 1000, "{pieces} pieces");
+    }
+
+    /// The Hermite guess is the root, to its few Newton steps on the cubic, where the slope
+    /// is a cubic or less: a quadratic slope (t − 0.74)(1 + t) on a half of length 2 (the
+    /// slopes' linear interpolant would guess 0.33).
+    #[test]
+    fn hermite_root_is_exact_for_a_polynomial_slope() {
+        let len = 2.0;
+        let slope = |t: f64| ((t - 0.37 * len) * (1.0 + t), 2.0 * t + 1.0 - 0.37 * len);
+        let guess = hermite_root([slope(0.0), slope(len)], len);
+        assert!((guess - 0.37 * len).abs() < 1e-7 * len, "{guess}");
     }
 }
